@@ -45,16 +45,15 @@ from pathlib import Path
 import cocotb
 import numpy as np
 import pytest
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge, Timer, with_timeout
+from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge
 from cocotb.utils import get_sim_time
 
 import harness
+from bfm.bulk import DEPTH, BulkBench
 from bfm.fsl import pauses
 from ncu import fp32
 
 PERIOD_NS = 10
-CHUNK = 65536                 # vectors per bulk load (C_DEPTH of tb_fp32)
 CORE_NAMES = {0: "fp32_addsub", 1: "fp32_mul", 2: "fp32_div"}
 CORE_OPS = {0: ("add", "sub"), 1: ("mul",), 2: ("div",)}
 MAX_SHOWN = 20
@@ -263,86 +262,26 @@ def check_results(log, op_of: np.ndarray, ops: tuple[str, ...], a: np.ndarray, b
 
 
 # ============================================================================ bench
-class TB:
+class TB(BulkBench):
     def __init__(self, dut) -> None:
-        self.dut = dut
-        self.log = dut._log
         self.op = harness.param("C_OP")
-        self.latency = harness.param("C_LATENCY")
         self.core = CORE_NAMES[self.op]
         self.ops = CORE_OPS[self.op]
         assert len(dut.out_result) == 32 and len(dut.out_flags) == 5
         assert len(dut.ext_a) == 32 and len(dut.ext_b) == 32
-        dut.rst.value = 0
-        dut.ext_valid.value = 0
         dut.ext_a.value = 0
         dut.ext_b.value = 0
         dut.ext_sub.value = 0
-        dut.go.value = 0
-        dut.count.value = 0
-        self.clock = Clock(dut.clk, PERIOD_NS, unit="ns")
-        self.clock.start(start_high=False)
-        # Icarus: bulk runs are clocked inside tb_fp32 (free_clk), far faster
-        self.free_clock = harness.simulator() == "icarus"
-
-    async def within(self, awaitable, cycles: int):
-        """Await with a bound, so a broken DUT fails the test instead of hanging it."""
-        return await with_timeout(awaitable, cycles * PERIOD_NS, "ns")
-
-    async def reset(self, cycles: int = 2) -> None:
-        await FallingEdge(self.dut.clk)
-        self.dut.ext_valid.value = 0
-        self.dut.rst.value = 1
-        await ClockCycles(self.dut.clk, cycles)
-        await FallingEdge(self.dut.clk)
-        self.dut.rst.value = 0
-
-    def rate(self) -> int:
-        """Clocks per operation at full rate: 1 for the pipelined cores, iterations + 1
-        for the divider."""
-        if self.op != 2:
-            return 1
-        k = harness.param("C_RADIX_BITS")
-        return -(-26 // k) + 1
+        # clocks per operation at full rate: 1 for the pipelined cores, iterations + 1
+        # for the divider
+        rate = -(-26 // harness.param("C_RADIX_BITS")) + 1 if self.op == 2 else 1
+        super().__init__(dut, latency=harness.param("C_LATENCY"), rate=rate,
+                         period_ns=PERIOD_NS)
 
     async def bulk(self, sub: np.ndarray, a: np.ndarray, b: np.ndarray,
                    gaps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Run vectors through the wrapper's memory; returns (result, flags); asserts
-        that every result came at exactly C_LATENCY clocks and none came extra."""
-        res = np.empty(len(a), dtype=np.uint32)
-        flg = np.empty(len(a), dtype=np.uint8)
-        d = self.dut
-        for lo in range(0, len(a), CHUNK):
-            hi = min(lo + CHUNK, len(a))
-            lines = [f"{g:02x}{s:02x}{x:08x}{y:08x}" for g, s, x, y in
-                     zip(gaps[lo:hi].tolist(), sub[lo:hi].tolist(), a[lo:hi].tolist(),
-                         b[lo:hi].tolist(), strict=True)]
-            Path("fp32_vectors.hex").write_text("\n".join(lines) + "\n")
-            await FallingEdge(d.clk)
-            d.count.value = hi - lo
-            if self.free_clock:
-                self.clock.stop()              # clk stays low: free_clk takes over
-            d.go.value = 1
-            bound = int(gaps[lo:hi].sum()) + (hi - lo) * (self.rate() + 1) + 100 * self.latency
-            await self.within(RisingEdge(d.done), bound + 100)
-            d.go.value = 0
-            if self.free_clock:
-                await Timer(PERIOD_NS, unit="ns")   # free_clk ends low within a period
-                self.clock.start(start_high=False)
-            await ClockCycles(d.clk, 2)             # done clears
-            words = [int(line.split()[0], 16) for line in
-                     Path("fp32_results.hex").read_text().splitlines()
-                     if line.strip() and not line.lstrip().startswith(("//", "@"))]
-            assert len(words) == hi - lo, f"{len(words)} results for {hi - lo} vectors"
-            w = np.array(words, dtype=np.uint64)
-            res[lo:hi] = (w & np.uint64(0xFFFFFFFF)).astype(np.uint32)
-            flg[lo:hi] = ((w >> np.uint64(32)) & np.uint64(0x1F)).astype(np.uint8)
-            lat = (w >> np.uint64(48)).astype(np.int64)
-            wrong = np.flatnonzero(lat != self.latency)
-            assert len(wrong) == 0, (f"{len(wrong)} results not at latency {self.latency}: "
-                                     f"first at vector {lo + wrong[0]}: {lat[wrong[0]]}")
-            assert int(d.extra.value) == 0, f"{int(d.extra.value)} results without an operation"
-        return res, flg
+        """(result, flags) of vectors run through tb_bulk's memory (sub: 1 for a - b)."""
+        return await super().bulk([(sub, 2), (a, 8), (b, 8)], gaps)
 
 
 def _bulk_gaps(rng: np.random.Generator, n: int) -> np.ndarray:
@@ -429,7 +368,7 @@ async def random_bulk(dut) -> None:
     await tb.reset()
     checked = 0
     coverage: dict[str, dict[str, int]] = {}
-    block = 4 * CHUNK
+    block = 4 * DEPTH
     for lo in range(0, n, block):
         m = min(block, n - lo)
         parts = [random_vectors(op, m, rng) for op in tb.ops]
@@ -520,7 +459,7 @@ async def stream_run(tb: TB, vectors: list[tuple[int, int, int]], idle: str,
     chk = StreamChecker(tb, pauses[idle](rng.getrandbits(32)), tb.op == 2, rng)
     mon = cocotb.start_soon(chk.monitor())
     n = len(vectors)
-    await tb.within(chk.drive(vectors), (tb.rate() + 2) * 4 * n + 100)
+    await tb.within(chk.drive(vectors), (tb.rate + 2) * 4 * n + 100)
     await tb.within(_drained(chk), 10 * tb.latency + 100)
     await ClockCycles(tb.dut.clk, tb.latency + 4)
     mon.cancel()
@@ -655,7 +594,7 @@ async def throughput(dut) -> None:
                 "first issue to last result %d clocks", tb.core, latency, n, issue_cycles,
                 total)
     assert latency == tb.latency
-    assert issue_cycles == tb.rate() * (n - 1) + 1, "not issued at the full rate"
+    assert issue_cycles == tb.rate * (n - 1) + 1, "not issued at the full rate"
     from ncu.studies import figures
     params = {"C_LATENCY": tb.latency}
     if tb.op == 2:
@@ -685,7 +624,8 @@ def _id(cfg: dict) -> str:
 
 
 def _sources() -> list[Path]:
-    return sorted((harness.HDL / "fp").glob("*.v")) + [harness.TB / "tb_fp32.v"]
+    return sorted((harness.HDL / "fp").glob("*.v")) + [harness.TB / "tb_fp32.v",
+                                                        harness.TB / "tb_bulk.v"]
 
 
 def _vectors(cfg: dict) -> int:

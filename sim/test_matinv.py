@@ -33,11 +33,11 @@ from pathlib import Path
 import cocotb
 import numpy as np
 import pytest
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge, Timer, with_timeout
+from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge
 from cocotb.utils import get_sim_time
 
 import harness
+from bfm.bulk import BulkBench
 from bfm.fsl import FslWord, KernelBench, Scoreboard, pauses
 from ncu import fp32
 from ncu.fp32 import special_values
@@ -567,7 +567,6 @@ async def latency(dut) -> None:
 
 # ============================================================================ reciprocal
 RECIP_VECTORS = int(os.environ.get("MATINV_RECIP_VECTORS", "40000"))
-RECIP_CHUNK = 65536                         # C_DEPTH of tb_matinv6x6_recip
 
 
 def recip_directed() -> np.ndarray:
@@ -600,62 +599,13 @@ def recip_random(rng: np.random.Generator, n: int) -> np.ndarray:
     return np.where(rng.random(n) < 0.5, u, t).astype(np.uint32)
 
 
-class RecipTB:
+class RecipTB(BulkBench):
     def __init__(self, dut) -> None:
-        self.dut = dut
-        self.latency = harness.param("C_LATENCY")
-        self.rate = -(-27 // harness.param("C_RADIX_BITS")) + 1   # clocks per operation
         assert len(dut.ext_x) == 32 and len(dut.out_result) == 32 and len(dut.out_flags) == 5
-        dut.rst.value = 0
-        dut.ext_valid.value = 0
         dut.ext_x.value = 0
-        dut.go.value = 0
-        dut.count.value = 0
-        self.clock = Clock(dut.clk, PERIOD_NS, unit="ns")
-        self.clock.start(start_high=False)
-        self.free_clock = harness.simulator() == "icarus"
-
-    async def reset(self) -> None:
-        await FallingEdge(self.dut.clk)
-        self.dut.ext_valid.value = 0
-        self.dut.rst.value = 1
-        await ClockCycles(self.dut.clk, 2)
-        await FallingEdge(self.dut.clk)
-        self.dut.rst.value = 0
-
-    async def bulk(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """Operands through the wrapper's memory, back to back; (results, flags). Every
-        result must come exactly C_LATENCY clocks after its acceptance, none extra."""
-        d = self.dut
-        res = np.empty(len(x), np.uint32)
-        flg = np.empty(len(x), np.uint8)
-        for lo in range(0, len(x), RECIP_CHUNK):
-            hi = min(lo + RECIP_CHUNK, len(x))
-            Path("recip_vectors.hex").write_text("".join(f"{v:08x}\n" for v in x[lo:hi].tolist()))
-            await FallingEdge(d.clk)
-            d.count.value = hi - lo
-            if self.free_clock:
-                self.clock.stop()
-            d.go.value = 1
-            await with_timeout(RisingEdge(d.done), ((hi - lo) * self.rate + 200) * PERIOD_NS,
-                               "ns")
-            d.go.value = 0
-            if self.free_clock:
-                await Timer(PERIOD_NS, unit="ns")
-                self.clock.start(start_high=False)
-            await ClockCycles(d.clk, 2)
-            lines = Path("recip_results.hex").read_text().splitlines()
-            w = np.array([int(t.split()[0], 16) for t in lines
-                          if t.strip() and not t.lstrip().startswith(("//", "@"))],
-                         dtype=np.uint64)
-            assert len(w) == hi - lo, f"{len(w)} results for {hi - lo} operands"
-            lat = (w >> np.uint64(48)).astype(np.int64)
-            bad = np.flatnonzero(lat != self.latency)
-            assert len(bad) == 0, f"result {lo + bad[0]} after {lat[bad[0]]} clocks"
-            assert int(d.extra.value) == 0, "results with no operation pending"
-            res[lo:hi] = (w & np.uint64(0xFFFFFFFF)).astype(np.uint32)
-            flg[lo:hi] = ((w >> np.uint64(32)) & np.uint64(0x1F)).astype(np.uint8)
-        return res, flg
+        super().__init__(dut, latency=harness.param("C_LATENCY"),
+                         rate=-(-27 // harness.param("C_RADIX_BITS")) + 1,   # clocks per op
+                         period_ns=PERIOD_NS)
 
 
 def check_reciprocals(log, x: np.ndarray, res: np.ndarray, flg: np.ndarray) -> None:
@@ -687,7 +637,7 @@ async def recip_vectors(dut) -> None:
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
     await tb.reset()
     x = np.concatenate([recip_directed(), recip_random(rng, RECIP_VECTORS)])
-    res, flg = await tb.bulk(x)
+    res, flg = await tb.bulk([(x, 8)])
     check_reciprocals(dut._log, x, res, flg)
 
 
@@ -806,7 +756,7 @@ def test_matinv_fp_latencies(cfg: dict) -> None:
 @pytest.mark.parametrize("radix", [1, 2, 4], ids=lambda r: f"radix{r}")
 def test_matinv_recip(radix: int) -> None:
     latency = -(-27 // radix) + 2
-    _run_tb("tb_matinv6x6_recip", ["tb_matinv6x6_recip.v", "matinv6x6_recip.v"],
+    _run_tb("tb_matinv6x6_recip", ["tb_matinv6x6_recip.v", "tb_bulk.v", "matinv6x6_recip.v"],
             {"C_RADIX_BITS": radix, "C_LATENCY": latency}, ["recip_vectors", "recip_stream"])
 
 

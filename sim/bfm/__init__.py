@@ -1,1 +1,2 @@
-"""Bus models for the NCU testbenches: FSL source/sink/scoreboard (fsl), OPB (opb)."""
+"""Bus models for the NCU testbenches: FSL source/sink/scoreboard (fsl), OPB (opb), bulk
+vector runs of the arithmetic benches (bulk)."""
