@@ -25,7 +25,7 @@
 // C_LANES clocks (L columns per clock). Scale ops pass their product through the adder
 // as (-0) + p, so every result is written back C_MUL_LATENCY + C_ADD_LATENCY clocks
 // after its read, and the scaled pivot row is also caught at the multiplier output
-// (forwarded to the next row op). One reciprocal unit (matinv6x6_recip, or fp32_div:
+// (forwarded to the next row op). One reciprocal unit (fp32_recip, or fp32_div:
 // C_RECIP) makes the reciprocals. The matrix lives in two memories (ping-pong: step c
 // reads memory c mod 2 and writes the other; the input goes to memory 0, the result
 // ends in memory 0), each with C_LANES banks of one write and one registered read
@@ -63,17 +63,17 @@ module matinv6x6 #(
     parameter integer C_MUL_LATENCY = 4,
     // fp32_addsub pipeline depth (clocks), passed to the core (which checks it)
     parameter integer C_ADD_LATENCY = 5,
-    // reciprocal unit: 1 matinv6x6_recip (1/x only, a third of fp32_div's area), 0 the
+    // reciprocal unit: 1 fp32_recip (1/x only, a third of fp32_div's area), 0 the
     // general fp32_div of hdl/fp with a = 1.0; both are correctly rounded (same bits)
     parameter integer C_RECIP = 1,
     // its quotient bits per clock (1, 2 or 4), passed to it
     parameter integer C_DIV_RADIX_BITS = 2,
     // its latency (clocks from acceptance to result), passed to it (which checks it:
-    // matinv6x6_recip 29 / 16 / 9, fp32_div 28|29 / 15|16 / 9|10 for 1 / 2 / 4 bits)
+    // fp32_recip 29 / 16 / 9, fp32_div 28|29 / 15|16 / 9|10 for 1 / 2 / 4 bits)
     parameter integer C_DIV_LATENCY = 16,
-    // matrix memories (2 x C_LANES banks of 6 x 6 / C_LANES words): 0 block RAM,
-    // 1 LUT (distributed) RAM
-    parameter integer C_MEM_STYLE = 0
+    // matrix memories (2 x C_LANES banks of 6 x 6 / C_LANES words), ram_sdp's
+    // C_MEM_STYLE: 0 automatic (by bank depth), 1 block RAM, 2 LUT (distributed) RAM
+    parameter integer C_MEM_STYLE = 1
 ) (
     input  wire        FSL_Clk,
     input  wire        FSL_Rst,
@@ -103,7 +103,6 @@ module matinv6x6 #(
     localparam integer M     = C_MUL_LATENCY;
     localparam integer A     = C_ADD_LATENCY;
     localparam integer D     = C_DIV_LATENCY;
-    localparam integer USE_BRAM = (C_MEM_STYLE == 0) ? 1 : 0;
     localparam [2:0]  L3 = L[2:0];
     localparam [GW-1:0] GLAST = G[GW-1:0] - 1'b1;
 
@@ -138,8 +137,8 @@ module matinv6x6 #(
             $display("matinv6x6: C_RECIP = %0d, must be 0 or 1", C_RECIP);
             $finish;
         end
-        if (C_MEM_STYLE != 0 && C_MEM_STYLE != 1) begin
-            $display("matinv6x6: C_MEM_STYLE = %0d, must be 0 or 1", C_MEM_STYLE);
+        if (C_MEM_STYLE < 0 || C_MEM_STYLE > 2) begin
+            $display("matinv6x6: C_MEM_STYLE = %0d, must be 0, 1 or 2", C_MEM_STYLE);
             $finish;
         end
     end
@@ -377,11 +376,11 @@ module matinv6x6 #(
     genvar gk;
     generate
         for (gk = 0; gk < L; gk = gk + 1) begin : g_bank
-            ram_sdp #(.C_WIDTH(32), .C_DEPTH(DEPTH), .C_BLOCK_RAM(USE_BRAM)) u_mem0 (
+            ram_sdp #(.C_WIDTH(32), .C_DEPTH(DEPTH), .C_MEM_STYLE(C_MEM_STYLE)) u_mem0 (
                 .clk(clk),
                 .wr_en(m0_we[gk]), .wr_addr(m0_waddr), .wr_data(m0_wdata[32*gk +: 32]),
                 .rd_en(1'b1), .rd_addr(m0_raddr), .rd_data(m0_rdata[32*gk +: 32]));
-            ram_sdp #(.C_WIDTH(32), .C_DEPTH(DEPTH), .C_BLOCK_RAM(USE_BRAM)) u_mem1 (
+            ram_sdp #(.C_WIDTH(32), .C_DEPTH(DEPTH), .C_MEM_STYLE(C_MEM_STYLE)) u_mem1 (
                 .clk(clk),
                 .wr_en(m1_we[gk]), .wr_addr(m1_waddr), .wr_data(m1_wdata[32*gk +: 32]),
                 .rd_en(1'b1), .rd_addr(m1_raddr), .rd_data(m1_rdata[32*gk +: 32]));
@@ -660,7 +659,7 @@ module matinv6x6 #(
 
     generate
         if (C_RECIP != 0) begin : g_recip
-            matinv6x6_recip #(
+            fp32_recip #(
                 .C_RADIX_BITS(C_DIV_RADIX_BITS),
                 .C_LATENCY(C_DIV_LATENCY)
             ) u_div (

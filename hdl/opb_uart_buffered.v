@@ -3,7 +3,7 @@
 // driver) work unchanged while a whole navigation record fits the TX FIFO at once.
 //
 // Structure: this file is the OPB v2.0 slave, the registers and the interrupt; the
-// FIFOs are uart_fifo (LUT RAM up to 32 words, block RAM above), the serial engines
+// FIFOs are fifo_fwft (LUT RAM up to 32 words, block RAM above), the serial engines
 // uart_tx and uart_rx, both timed by uart_baud_gen (exact 16x baud tick).
 //
 // Register map (offsets from C_BASEADDR; every register is in bits [7:0] of the 32-bit
@@ -220,7 +220,7 @@ module opb_uart_buffered #(
         .tick (tick)
     );
 
-    uart_fifo #(
+    fifo_fwft #(
         .C_WIDTH (DB),
         .C_DEPTH (C_TX_FIFO_DEPTH)
     ) u_tx_fifo (
@@ -268,7 +268,7 @@ module opb_uart_buffered #(
         .line       (rx_line)
     );
 
-    uart_fifo #(
+    fifo_fwft #(
         .C_WIDTH (DB),
         .C_DEPTH (C_RX_FIFO_DEPTH)
     ) u_rx_fifo (

@@ -46,14 +46,14 @@ def waves_enabled() -> bool:
 
 
 def source(name: str | Path) -> Path:
-    """A Verilog source by name: an existing path, or a file in hdl/, hdl/fp/ or sim/tb/."""
+    """A Verilog source by name: an existing path, or a file in hdl/ (any folder) or sim/tb/."""
     path = Path(name)
     if path.is_absolute() and path.exists():
         return path
-    for folder in (ROOT, HDL, HDL / "fp", TB):
+    for folder in (ROOT, HDL, *sorted(p for p in HDL.iterdir() if p.is_dir()), TB):
         if (folder / path).exists():
             return folder / path
-    raise FileNotFoundError(f"Verilog source {name!r} not found in hdl/, hdl/fp/ or sim/tb/")
+    raise FileNotFoundError(f"Verilog source {name!r} not found in hdl/ or sim/tb/")
 
 
 def _param_folder(parameters: Mapping[str, object]) -> str:

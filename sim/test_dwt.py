@@ -1,4 +1,4 @@
-"""hdl/dwt_db5_pipeline.v between two fsl_if links (sim/tb/tb_dwt.v), against the bit-true
+"""hdl/dwt/dwt_db5_pipeline.v between two fsl_if links (sim/tb/tb_dwt.v), against the bit-true
 model ncu.wavelet.core_frame / denoise_fixed and against float64 PyWavelets.
 
 Every frame's output words go through an in-order scoreboard against the model (bit
@@ -18,7 +18,7 @@ exact, control bits included). On top of that:
   full-scale windows.
 - PyWavelets' stored MATLAB R2012a results (sym, db5, N = 10 and 11) through mode 3 at
   one level (`matlab`), with the input quantization added to the bound.
-- windows of the six channels of the recorded drive (../shared/data/drive_0708), scaled
+- windows of the six channels of the recorded drive (data/drive_0708), scaled
   to the sample width (`real_drive`).
 - random idle / back-pressure, back-to-back frames with different headers, bad
   headers, truncated frames, reset in mid-frame (input, compute and output phases),
@@ -50,7 +50,7 @@ from ncu import wavelet as wv
 PERIOD_NS = 10
 SOURCES = ["fsl_if.v", "dwt_popcount.v", "dwt_mac.v", "dwt_median_par.v",
            "dwt_median_ser.v", "dwt_db5_pipeline.v", "tb_dwt.v"]
-DRIVE = harness.ROOT.parent / "shared" / "data" / "drive_0708" / "imu_1934.csv"
+DRIVE = harness.ROOT / "data" / "drive_0708" / "imu_1934.csv"
 MODE_NAMES = ["soft", "hard", "none", "coefficients"]
 
 # thesis §3.4.5: 3 levels for wx, wy, fz, 5 for fx, fy, wz; the CSV holds ax ay az gx gy gz

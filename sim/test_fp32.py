@@ -624,7 +624,8 @@ def _id(cfg: dict) -> str:
 
 
 def _sources() -> list[Path]:
-    return sorted((harness.HDL / "fp").glob("*.v")) + [harness.TB / "tb_fp32.v",
+    return sorted((harness.HDL / "fp").glob("*.v")) + [harness.HDL / "common" / "lzc.v",
+                                                        harness.TB / "tb_fp32.v",
                                                         harness.TB / "tb_bulk.v"]
 
 

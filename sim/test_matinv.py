@@ -323,9 +323,8 @@ def kalman_innovations(max_frames: int) -> tuple[list[np.ndarray], list[np.ndarr
     from ncu import data, navigate
     from ncu.paths import repo_root
 
-    drive = repo_root().parent / "shared" / "data" / "drive_0708"
-    assert (drive / "gnss_1934_sf.pos").is_file(), (
-        f"recorded drive not found at {drive} (../shared/data beside the checkout)")
+    drive = repo_root() / "data" / "drive_0708"
+    assert (drive / "gnss_1934_sf.pos").is_file(), f"recorded drive not found at {drive}"
     captured: list[tuple[float, np.ndarray, np.ndarray]] = []
     model = navigate.gauss_jordan_inv
 
@@ -631,7 +630,7 @@ def check_reciprocals(log, x: np.ndarray, res: np.ndarray, flg: np.ndarray) -> N
 
 @cocotb.test()
 async def recip_vectors(dut) -> None:
-    """matinv6x6_recip: directed and random operands (MATINV_RECIP_VECTORS), bit-exact
+    """fp32_recip: directed and random operands (MATINV_RECIP_VECTORS), bit-exact
     with NumPy 1/x and SoftFloat's flags, each result at exactly C_LATENCY clocks."""
     tb = RecipTB(dut)
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
@@ -706,13 +705,12 @@ async def recip_stream(dut) -> None:
 
 # ============================================================================ pytest
 FP_SOURCES = sorted(str(p) for p in (harness.HDL / "fp").glob("*.v"))
-SOURCES = ["tb_matinv6x6.v", "matinv6x6.v", "matinv6x6_recip.v", "ram_sdp.v", "fsl_if.v",
-           *FP_SOURCES]
+SOURCES = ["tb_matinv6x6.v", "matinv6x6.v", "ram_sdp.v", "lzc.v", "fsl_if.v", *FP_SOURCES]
 
 CONFIGS = [{"C_PIVOT": p, "C_LANES": n} for p in (0, 1) for n in (1, 2, 3, 6)]
 # other arithmetic: the shortest and longest fp pipelines, and the general fp32_div
 LATENCY_VARIANTS = [
-    {"C_PIVOT": 0, "C_LANES": 2, "C_MEM_STYLE": 1},          # the matrix in LUT RAM
+    {"C_PIVOT": 0, "C_LANES": 2, "C_MEM_STYLE": 2},          # the matrix in LUT RAM
     {"C_PIVOT": 0, "C_LANES": 6, "C_MUL_LATENCY": 1, "C_ADD_LATENCY": 1,
      "C_DIV_RADIX_BITS": 4, "C_DIV_LATENCY": 9},
     {"C_PIVOT": 1, "C_LANES": 1, "C_MUL_LATENCY": 1, "C_ADD_LATENCY": 1,
@@ -756,7 +754,7 @@ def test_matinv_fp_latencies(cfg: dict) -> None:
 @pytest.mark.parametrize("radix", [1, 2, 4], ids=lambda r: f"radix{r}")
 def test_matinv_recip(radix: int) -> None:
     latency = -(-27 // radix) + 2
-    _run_tb("tb_matinv6x6_recip", ["tb_matinv6x6_recip.v", "tb_bulk.v", "matinv6x6_recip.v"],
+    _run_tb("tb_fp32_recip", ["tb_fp32_recip.v", "tb_bulk.v", "fp32_recip.v"],
             {"C_RADIX_BITS": radix, "C_LATENCY": latency}, ["recip_vectors", "recip_stream"])
 
 

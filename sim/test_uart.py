@@ -50,7 +50,7 @@ CR_RST_TX, CR_RST_RX, CR_IE = 0x01, 0x02, 0x10
 LN_BREAK, LN_TX_DROP, LN_TX_BUSY, LN_RX_BUSY, LN_RX_LINE = 0x01, 0x02, 0x04, 0x08, 0x10
 
 CORE = "opb_uart_buffered"
-SOURCES = ["opb_uart_buffered.v", "uart_baud_gen.v", "uart_fifo.v", "ram_sdp.v", "uart_tx.v",
+SOURCES = ["opb_uart_buffered.v", "uart_baud_gen.v", "fifo_fwft.v", "ram_sdp.v", "uart_tx.v",
            "uart_rx.v"]
 
 

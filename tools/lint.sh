@@ -6,10 +6,10 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
-libs=(-y hdl -y hdl/fp)
+libs=(-y hdl -y hdl/common -y hdl/fp -y hdl/uart -y hdl/dwt -y hdl/matinv)
 status=0
 count=0
-for f in hdl/*.v hdl/fp/*.v; do
+for f in hdl/*.v hdl/*/*.v; do
     [ -e "$f" ] || continue
     top=$(basename "$f" .v)
     out=$(verilator --lint-only --quiet -Wall --language 1364-2005 "${libs[@]}" \

@@ -165,7 +165,7 @@ module fp32_addsub #(
     // ---------------------------------------------------------------- D1: count
     wire [4:0]  d_lz;
 
-    fp_lzc #(.C_WIDTH(27), .C_COUNT_WIDTH(5)) u_lzc (.in_data(d_sum[26:0]), .out_count(d_lz));
+    lzc #(.C_WIDTH(27), .C_COUNT_WIDTH(5)) u_lzc (.in_data(d_sum[26:0]), .out_count(d_lz));
 
     // left shift at most ex - 1, so that the exponent stays >= 1 (then: subnormal)
     wire [7:0]  d_room = d_ex - 8'd1;

@@ -44,7 +44,7 @@ module fp32_unpack #(
 
     generate
         if (C_NORMALISE != 0) begin : g_norm
-            fp_lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc (.in_data(sig), .out_count(lz));
+            lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc (.in_data(sig), .out_count(lz));
         end else begin : g_stored
             assign lz = 5'd0;
         end

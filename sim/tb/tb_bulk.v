@@ -1,4 +1,4 @@
-// Bulk vector driver for the arithmetic bench wrappers (tb_fp32, tb_matinv6x6_recip),
+// Bulk vector driver for the arithmetic bench wrappers (tb_fp32, tb_fp32_recip),
 // used with sim/bfm/bulk.py: runs hundreds of thousands of operations through a
 // valid/ready unit without Python in every clock.
 //

@@ -14,7 +14,7 @@ module tb_matinv6x6 #(
     parameter integer C_RECIP = 1,
     parameter integer C_DIV_RADIX_BITS = 2,
     parameter integer C_DIV_LATENCY = 16,
-    parameter integer C_MEM_STYLE = 0,
+    parameter integer C_MEM_STYLE = 1,
     // depth of both links
     parameter integer C_FSL_DEPTH = 16
 ) (

@@ -3,8 +3,8 @@ the cycles measured by sim/test_dwt.py::test_dwt_latency (make latency)."""
 
 from ncu.studies.area import AreaConfig
 
-_SRC = ["hdl/dwt_popcount.v", "hdl/dwt_mac.v", "hdl/dwt_median_par.v",
-        "hdl/dwt_median_ser.v", "hdl/dwt_db5_pipeline.v"]
+_SRC = ["hdl/dwt/dwt_popcount.v", "hdl/dwt/dwt_mac.v", "hdl/dwt/dwt_median_par.v",
+        "hdl/dwt/dwt_median_ser.v", "hdl/dwt_db5_pipeline.v"]
 
 
 def _cfg(macs: int, style: int, width: int = 16, note: str = "") -> AreaConfig:

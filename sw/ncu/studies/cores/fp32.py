@@ -2,7 +2,7 @@
 
 from ncu.studies.area import AreaConfig
 
-_COMMON = ["hdl/fp/fp_lzc.v", "hdl/fp/fp_stage.v"]
+_COMMON = ["hdl/common/lzc.v", "hdl/fp/fp_stage.v"]
 _MUL = ["hdl/fp/fp32_mul.v", "hdl/fp/fp32_unpack.v", "hdl/fp/fp32_round.v",
         "hdl/fp/fp_valid_pipe.v", *_COMMON]
 _ADD = ["hdl/fp/fp32_addsub.v", "hdl/fp/fp_valid_pipe.v", *_COMMON]

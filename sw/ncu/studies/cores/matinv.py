@@ -27,7 +27,7 @@ STUDY_CONFIGS: list[tuple[str, dict, str]] = [
      _cfg(0, 1, 1, C_ADD_LATENCY=6), "smallest"),
     ("matinv6x6 no pivot, 1 lane", _cfg(0, 1), "default"),
     ("matinv6x6 no pivot, 1 lane, fp32_div", _cfg(0, 1, C_RECIP=0), "general divider"),
-    ("matinv6x6 no pivot, 1 lane, LUT RAM", _cfg(0, 1, C_MEM_STYLE=1), "no block RAM"),
+    ("matinv6x6 no pivot, 1 lane, LUT RAM", _cfg(0, 1, C_MEM_STYLE=2), "no block RAM"),
     ("matinv6x6 no pivot, 2 lanes", _cfg(0, 2), ""),
     ("matinv6x6 no pivot, 2 lanes, div radix 4", _cfg(0, 2, 4), ""),
     ("matinv6x6 no pivot, 3 lanes", _cfg(0, 3), ""),
@@ -46,7 +46,7 @@ STUDY_CONFIGS: list[tuple[str, dict, str]] = [
 def _sources() -> list[str]:
     fp = sorted(p.relative_to(repo_root()).as_posix()
                 for p in (repo_root() / "hdl" / "fp").glob("*.v"))
-    return ["hdl/matinv6x6.v", "hdl/matinv6x6_recip.v", "hdl/ram_sdp.v", *fp]
+    return ["hdl/matinv6x6.v", "hdl/common/ram_sdp.v", "hdl/common/lzc.v", *fp]
 
 
 AREA = [AreaConfig(name, "matinv6x6", _sources(), params, note=note)

@@ -33,8 +33,8 @@ import struct
 
 from ncu.studies.area import AreaConfig
 
-SOURCES = ["hdl/opb_uart_buffered.v", "hdl/uart_baud_gen.v", "hdl/uart_fifo.v", "hdl/ram_sdp.v",
-           "hdl/uart_tx.v", "hdl/uart_rx.v"]
+SOURCES = ["hdl/opb_uart_buffered.v", "hdl/uart/uart_baud_gen.v", "hdl/common/fifo_fwft.v", "hdl/common/ram_sdp.v",
+           "hdl/uart/uart_tx.v", "hdl/uart/uart_rx.v"]
 
 #: binary record layout (struct format, big-endian): see the module docstring
 NAV_RECORD_FORMAT = ">2sBBdddf3f3fHH"

@@ -1,4 +1,4 @@
-// Bench wrapper for matinv6x6_recip (sim/test_matinv.py): driven directly from the ext_*
+// Bench wrapper for fp32_recip (sim/test_matinv.py): driven directly from the ext_*
 // ports (cocotb, clock by clock) or, for bulk vectors, from a memory loaded with
 // $readmemh, so that hundreds of thousands of reciprocals run without Python in every
 // clock.
@@ -10,7 +10,7 @@
 `timescale 1ns / 1ps
 `default_nettype none
 
-module tb_matinv6x6_recip #(
+module tb_fp32_recip #(
     // C_RADIX_BITS and C_LATENCY of the unit
     parameter integer C_RADIX_BITS = 2,
     parameter integer C_LATENCY    = 16,
@@ -52,7 +52,7 @@ module tb_matinv6x6_recip #(
     wire        dut_valid = busy ? bulk_valid : ext_valid;
     wire [31:0] dut_x     = busy ? bulk_x : ext_x;
 
-    matinv6x6_recip #(
+    fp32_recip #(
         .C_RADIX_BITS(C_RADIX_BITS),
         .C_LATENCY(C_LATENCY)
     ) u_dut (

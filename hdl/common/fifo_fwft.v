@@ -1,5 +1,5 @@
-// UART FIFO: synchronous first-word-fall-through FIFO of C_DEPTH words (a power of
-// two), for the TX and RX buffers of opb_uart_buffered.
+// Synchronous first-word-fall-through FIFO of C_DEPTH words (a power of two): the
+// project's one FIFO (the UART's TX and RX buffers, the DWT's output queue).
 //
 // Timing:
 //   - a word written at edge k (wr_en=1, full=0) is counted from edge k (count, full);
@@ -17,7 +17,7 @@
 // RAM plus flip-flops. The RAM never holds C_DEPTH words at once (the head register holds one
 // whenever the RAM is not empty for more than one clock), so write and read
 // addresses differ whenever both ports are active: no read-during-write case.
-// C_RAM_STYLE 0 picks LUT RAM up to 32 words and block RAM above, as fsl_if (Yosys
+// C_MEM_STYLE 0 picks LUT RAM up to 32 words and block RAM above, as fsl_if (Yosys
 // 0.23 on xc3s, 8-bit words: 16 words = 8 RAM16X1D (16 LUTs) + 17 LUTs; 32 words =
 // 32 + 32 LUTs in LUT RAM or 1 RAMB16 + 22 LUTs; one RAMB16 up to 2048 words, two
 // (RAMB16_S4_S4) at 4096).
@@ -26,14 +26,14 @@
 `timescale 1ns / 1ps
 `default_nettype none
 
-module uart_fifo #(
+module fifo_fwft #(
     // word width in bits
     parameter integer C_WIDTH     = 8,
     // words the FIFO holds: a power of two, 2 to 32768
     parameter integer C_DEPTH     = 16,
     // storage: 0 automatic (LUT RAM up to 32 words, block RAM above), 1 block RAM,
-    // 2 LUT RAM
-    parameter integer C_RAM_STYLE = 0
+    // 2 LUT RAM (ram_sdp's C_MEM_STYLE)
+    parameter integer C_MEM_STYLE = 0
 ) (
     input  wire                         clk,
     input  wire                         rst,
@@ -56,20 +56,14 @@ module uart_fifo #(
     localparam integer AW = $clog2(C_DEPTH);
     localparam integer CW = $clog2(C_DEPTH + 1);
     localparam [CW-1:0] DEPTH = C_DEPTH[CW-1:0];
-    localparam integer USE_BRAM = (C_RAM_STYLE == 1 || (C_RAM_STYLE == 0 && C_DEPTH > 32))
-                                  ? 1 : 0;
 
     initial begin
         if (C_DEPTH < 2 || C_DEPTH > 32768 || (1 << AW) != C_DEPTH) begin
-            $display("uart_fifo: C_DEPTH = %0d, must be a power of two, 2..32768", C_DEPTH);
+            $display("fifo_fwft: C_DEPTH = %0d, must be a power of two, 2..32768", C_DEPTH);
             $finish;
         end
         if (C_WIDTH < 1) begin
-            $display("uart_fifo: C_WIDTH = %0d, must be >= 1", C_WIDTH);
-            $finish;
-        end
-        if (C_RAM_STYLE < 0 || C_RAM_STYLE > 2) begin
-            $display("uart_fifo: C_RAM_STYLE = %0d, must be 0, 1 or 2", C_RAM_STYLE);
+            $display("fifo_fwft: C_WIDTH = %0d, must be >= 1", C_WIDTH);
             $finish;
         end
     end
@@ -106,7 +100,7 @@ module uart_fifo #(
     end
 
     // ---------------------------------------------------------------- storage
-    ram_sdp #(.C_WIDTH(C_WIDTH), .C_DEPTH(C_DEPTH), .C_BLOCK_RAM(USE_BRAM)) u_mem (
+    ram_sdp #(.C_WIDTH(C_WIDTH), .C_DEPTH(C_DEPTH), .C_MEM_STYLE(C_MEM_STYLE)) u_mem (
         .clk(clk),
         .wr_en(do_wr), .wr_addr(wr_ptr_q), .wr_data(din),
         .rd_en(load), .rd_addr(rd_ptr_q), .rd_data(head_q));

@@ -12,7 +12,7 @@
 `timescale 1ns / 1ps
 `default_nettype none
 
-module fp_lzc #(
+module lzc #(
     // width of the counted vector, 2 to 64
     parameter integer C_WIDTH = 24,
     // width of out_count; must hold C_WIDTH
@@ -24,11 +24,11 @@ module fp_lzc #(
 
     initial begin
         if (C_WIDTH < 2 || C_WIDTH > 64) begin
-            $display("fp_lzc: C_WIDTH = %0d, must be 2..64", C_WIDTH);
+            $display("lzc: C_WIDTH = %0d, must be 2..64", C_WIDTH);
             $finish;
         end
         if ((1 << C_COUNT_WIDTH) <= C_WIDTH || C_COUNT_WIDTH > 7) begin
-            $display("fp_lzc: C_COUNT_WIDTH = %0d must hold %0d and be at most 7",
+            $display("lzc: C_COUNT_WIDTH = %0d must hold %0d and be at most 7",
                      C_COUNT_WIDTH, C_WIDTH);
             $finish;
         end

@@ -32,7 +32,7 @@
 `timescale 1ns / 1ps
 `default_nettype none
 
-module matinv6x6_recip #(
+module fp32_recip #(
     // quotient bits per clock: 1, 2 or 4
     parameter integer C_RADIX_BITS = 2,
     // clocks from acceptance to result: ceil(27 / C_RADIX_BITS) + 2
@@ -61,11 +61,11 @@ module matinv6x6_recip #(
 
     initial begin
         if (K != 1 && K != 2 && K != 4) begin
-            $display("matinv6x6_recip: C_RADIX_BITS = %0d, must be 1, 2 or 4", C_RADIX_BITS);
+            $display("fp32_recip: C_RADIX_BITS = %0d, must be 1, 2 or 4", C_RADIX_BITS);
             $finish;
         end
         if (C_LATENCY != IT + 2) begin
-            $display("matinv6x6_recip: C_LATENCY = %0d, must be %0d for C_RADIX_BITS = %0d",
+            $display("fp32_recip: C_LATENCY = %0d, must be %0d for C_RADIX_BITS = %0d",
                      C_LATENCY, IT + 2, C_RADIX_BITS);
             $finish;
         end

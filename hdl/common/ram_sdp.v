@@ -4,7 +4,10 @@
 //
 // Read: rd_data <= mem[rd_addr] at every edge with rd_en (read-first: a read of the
 // address written at the same edge returns the old word). Inferred by Yosys as RAMB16
-// (C_BLOCK_RAM = 1) or as RAM16X1D LUT RAM plus an output register (0) on xc3s.
+// (block RAM) or as RAM16X1D LUT RAM plus an output register on xc3s.
+//
+// C_MEM_STYLE is the project's one memory-style parameter (docs/design.md §3): every
+// core with internal memories passes it down to here unchanged.
 
 `resetall
 `timescale 1ns / 1ps
@@ -15,8 +18,8 @@ module ram_sdp #(
     parameter integer C_WIDTH     = 32,
     // words
     parameter integer C_DEPTH     = 64,
-    // 1: block RAM, 0: distributed (LUT) RAM
-    parameter integer C_BLOCK_RAM = 1
+    // 0 automatic (LUT RAM up to 32 words, block RAM above), 1 block RAM, 2 LUT RAM
+    parameter integer C_MEM_STYLE = 0
 ) (
     input  wire                       clk,
 
@@ -31,11 +34,16 @@ module ram_sdp #(
     output reg  [C_WIDTH-1:0]         rd_data
 );
 
-    localparam RAM_STYLE = (C_BLOCK_RAM != 0) ? "block" : "distributed";
+    localparam RAM_STYLE = (C_MEM_STYLE == 1 || (C_MEM_STYLE == 0 && C_DEPTH > 32))
+                           ? "block" : "distributed";
 
     initial begin
         if (C_DEPTH < 2 || C_WIDTH < 1) begin
             $display("ram_sdp: C_DEPTH = %0d (>= 2), C_WIDTH = %0d (>= 1)", C_DEPTH, C_WIDTH);
+            $finish;
+        end
+        if (C_MEM_STYLE < 0 || C_MEM_STYLE > 2) begin
+            $display("ram_sdp: C_MEM_STYLE = %0d, must be 0, 1 or 2", C_MEM_STYLE);
             $finish;
         end
     end
