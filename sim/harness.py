@@ -1,5 +1,8 @@
 """Build and run a cocotb testbench from a pytest function, through cocotb's Python runner.
 
+The sources come from the core's FuseSoC manifest (ncu.manifest): a bench names the core
+and the target (`sim` by default), never a list of files.
+
 One build folder per (simulator, toplevel, parameter set, waves), so `pytest -n` is safe:
 builds of the same folder are serialised by a file lock and skipped when nothing changed;
 each pytest test runs in its own folder below it, where its waveform goes (WAVES=1):
@@ -26,9 +29,9 @@ from pathlib import Path
 from cocotb_tools.check_results import get_results
 from cocotb_tools.runner import get_runner
 
+from ncu import manifest
+
 ROOT = Path(__file__).resolve().parents[1]
-HDL = ROOT / "hdl"
-TB = ROOT / "sim" / "tb"
 BUILD = ROOT / "sim_build"
 TIMESCALE = ("1ns", "1ps")
 
@@ -43,17 +46,6 @@ def simulator() -> str:
 
 def waves_enabled() -> bool:
     return os.environ.get("WAVES", "0").strip() not in ("", "0", "false", "no")
-
-
-def source(name: str | Path) -> Path:
-    """A Verilog source by name: an existing path, or a file in hdl/ (any folder) or sim/tb/."""
-    path = Path(name)
-    if path.is_absolute() and path.exists():
-        return path
-    for folder in (ROOT, HDL, *sorted(p for p in HDL.iterdir() if p.is_dir()), TB):
-        if (folder / path).exists():
-            return folder / path
-    raise FileNotFoundError(f"Verilog source {name!r} not found in hdl/ or sim/tb/")
 
 
 def _param_folder(parameters: Mapping[str, object]) -> str:
@@ -97,21 +89,24 @@ def _fingerprint(sim: str, toplevel: str, sources: list[Path],
 
 def run(
     *,
-    toplevel: str,
-    sources: Iterable[str | Path],
+    core: str,
     module: str,
+    target: str = "sim",
+    toplevel: str | None = None,
     parameters: Mapping[str, object] | None = None,
     testcase: str | list[str] | None = None,
     extra_env: Mapping[str, str] | None = None,
     plusargs: Iterable[str] = (),
     seed: int | None = None,
 ) -> Path:
-    """Build `toplevel` from `sources` with `parameters` and run the cocotb tests of
-    `module` (all of them, or `testcase`). Returns the test folder."""
+    """Build `target` of `core` (its toplevel unless `toplevel` is given) with
+    `parameters` and run the cocotb tests of `module` (all of them, or `testcase`).
+    Returns the test folder."""
     sim = simulator()
     waves = waves_enabled()
     parameters = dict(parameters or {})
-    srcs = [source(s) for s in sources]
+    srcs = manifest.files(core, target)
+    toplevel = toplevel or manifest.toplevel(core, target)
 
     build_dir = BUILD / sim / toplevel / (_param_folder(parameters) + ("+waves" if waves else ""))
     test_dir = build_dir / _current_test_name()

@@ -48,8 +48,6 @@ from bfm.fsl import FslWord, KernelBench, Scoreboard, pauses
 from ncu import wavelet as wv
 
 PERIOD_NS = 10
-SOURCES = ["fsl_if.v", "dwt_popcount.v", "dwt_mac.v", "dwt_median_par.v",
-           "dwt_median_ser.v", "dwt_db5_pipeline.v", "tb_dwt.v"]
 DRIVE = harness.ROOT / "data" / "drive_0708" / "imu_1934.csv"
 MODE_NAMES = ["soft", "hard", "none", "coefficients"]
 
@@ -589,7 +587,7 @@ LATENCY_CONFIGS = [p for p in CONFIGS if p.values[0]["C_WINDOW"] == 75] + [
 
 
 def _run(cfg: dict, tests: list[str] | str) -> None:
-    harness.run(toplevel="tb_dwt", sources=SOURCES, module="test_dwt", parameters=cfg,
+    harness.run(core="dwt_db5_pipeline", module="test_dwt", parameters=cfg,
                 testcase=tests)
 
 

@@ -40,7 +40,6 @@ from __future__ import annotations
 import os
 import random
 from collections import deque
-from pathlib import Path
 
 import cocotb
 import numpy as np
@@ -623,12 +622,6 @@ def _id(cfg: dict) -> str:
     return f"{name}-lat{cfg['C_LATENCY']}{extra}"
 
 
-def _sources() -> list[Path]:
-    return sorted((harness.HDL / "fp").glob("*.v")) + [harness.HDL / "common" / "lzc.v",
-                                                        harness.TB / "tb_fp32.v",
-                                                        harness.TB / "tb_bulk.v"]
-
-
 def _vectors(cfg: dict) -> int:
     n = int(os.environ.get("FP_VECTORS", "200000"))
     if "FP_VECTORS" in os.environ or cfg["C_LATENCY"] == DEFAULT_LATENCY[cfg["C_OP"]]:
@@ -638,7 +631,7 @@ def _vectors(cfg: dict) -> int:
 
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_fp32(cfg: dict) -> None:
-    harness.run(toplevel="tb_fp32", sources=_sources(), module="test_fp32", parameters=cfg,
+    harness.run(core="fp", module="test_fp32", parameters=cfg,
                 testcase=["directed", "random_bulk", "stream", "reset_midstream"],
                 extra_env={"FP32_VECTORS": str(_vectors(cfg))})
 
@@ -646,5 +639,5 @@ def test_fp32(cfg: dict) -> None:
 @pytest.mark.latency
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_fp32_throughput(cfg: dict) -> None:
-    harness.run(toplevel="tb_fp32", sources=_sources(), module="test_fp32", parameters=cfg,
+    harness.run(core="fp", module="test_fp32", parameters=cfg,
                 testcase="throughput")

@@ -387,7 +387,7 @@ def _id(cfg: dict) -> str:
 
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_fsl(cfg: dict) -> None:
-    harness.run(toplevel="fsl_if", sources=["fsl_if.v"], module="test_fsl", parameters=cfg,
+    harness.run(core="fsl_if", module="test_fsl", parameters=cfg,
                 testcase=["power_on_reset", "stream", "flag_timing", "write_while_full",
                           "reset_midstream"])
 
@@ -395,5 +395,5 @@ def test_fsl(cfg: dict) -> None:
 @pytest.mark.latency
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_fsl_throughput(cfg: dict) -> None:
-    harness.run(toplevel="fsl_if", sources=["fsl_if.v"], module="test_fsl", parameters=cfg,
+    harness.run(core="fsl_if", module="test_fsl", parameters=cfg,
                 testcase="throughput")

@@ -704,8 +704,6 @@ async def recip_stream(dut) -> None:
 
 
 # ============================================================================ pytest
-FP_SOURCES = sorted(str(p) for p in (harness.HDL / "fp").glob("*.v"))
-SOURCES = ["tb_matinv6x6.v", "matinv6x6.v", "ram_sdp.v", "lzc.v", "fsl_if.v", *FP_SOURCES]
 
 CONFIGS = [{"C_PIVOT": p, "C_LANES": n} for p in (0, 1) for n in (1, 2, 3, 6)]
 # other arithmetic: the shortest and longest fp pipelines, and the general fp32_div
@@ -728,11 +726,11 @@ def _id(cfg: dict) -> str:
 
 
 def _run(cfg: dict, tests: list[str]) -> Path:
-    return _run_tb("tb_matinv6x6", SOURCES, {**FP_DEFAULT, **cfg}, tests)
+    return _run_tb("matinv6x6", "sim", {**FP_DEFAULT, **cfg}, tests)
 
 
-def _run_tb(toplevel: str, sources: list[str], params: dict, tests: list[str]) -> Path:
-    return harness.run(toplevel=toplevel, sources=sources, module="test_matinv",
+def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:
+    return harness.run(core=core, target=target, module="test_matinv",
                        parameters=params, testcase=tests)
 
 
@@ -754,7 +752,7 @@ def test_matinv_fp_latencies(cfg: dict) -> None:
 @pytest.mark.parametrize("radix", [1, 2, 4], ids=lambda r: f"radix{r}")
 def test_matinv_recip(radix: int) -> None:
     latency = -(-27 // radix) + 2
-    _run_tb("tb_fp32_recip", ["tb_fp32_recip.v", "tb_bulk.v", "fp32_recip.v"],
+    _run_tb("fp", "sim_recip",
             {"C_RADIX_BITS": radix, "C_LATENCY": latency}, ["recip_vectors", "recip_stream"])
 
 

@@ -50,8 +50,6 @@ CR_RST_TX, CR_RST_RX, CR_IE = 0x01, 0x02, 0x10
 LN_BREAK, LN_TX_DROP, LN_TX_BUSY, LN_RX_BUSY, LN_RX_LINE = 0x01, 0x02, 0x04, 0x08, 0x10
 
 CORE = "opb_uart_buffered"
-SOURCES = ["opb_uart_buffered.v", "uart_baud_gen.v", "fifo_fwft.v", "ram_sdp.v", "uart_tx.v",
-           "uart_rx.v"]
 
 
 # ============================================================================ line models
@@ -1260,7 +1258,7 @@ TESTS = {
 
 
 def _run(cfg: str, tests: list[str]) -> None:
-    harness.run(toplevel=CORE, sources=SOURCES, module="test_uart",
+    harness.run(core=CORE, module="test_uart",
                 parameters=CONFIGS[cfg], testcase=tests)
 
 
