@@ -53,8 +53,10 @@ class Core:
 
     def target(self, name: str) -> dict[str, Any]:
         if name not in self.targets:
-            raise ManifestError(f"core {self.name} has no target {name!r} "
-                                f"(it has {', '.join(sorted(self.targets))})")
+            raise ManifestError(
+                f"core {self.name} has no target {name!r} "
+                f"(it has {', '.join(sorted(self.targets))})"
+            )
         return dict(self.targets[name] or {})
 
 
@@ -63,8 +65,12 @@ def _load(path: Path) -> Core:
     if not text.startswith("CAPI=2:"):
         raise ManifestError(f"{path}: not a CAPI2 core file")
     data = yaml.safe_load(text)
-    return Core(vlnv=data["name"], root=path.parent, filesets=data.get("filesets") or {},
-                targets=data.get("targets") or {})
+    return Core(
+        vlnv=data["name"],
+        root=path.parent,
+        filesets=data.get("filesets") or {},
+        targets=data.get("targets") or {},
+    )
 
 
 @functools.cache
@@ -77,12 +83,15 @@ def cores(root: Path | None = None) -> dict[str, Core]:
         for path in sorted(folder.rglob("*.core")) if folder.is_dir() else ():
             core = _load(path)
             if core.name in found:
-                raise ManifestError(f"core {core.name} defined twice: {path} and "
-                                    f"{found[core.name].root}")
+                raise ManifestError(
+                    f"core {core.name} defined twice: {path} and {found[core.name].root}"
+                )
             found[core.name] = core
     if not found:
-        raise ManifestError(f"no .core files under {base} ({', '.join(LIBRARIES)}): the HDL "
-                            "is part of the repository checkout, not of the installed package")
+        raise ManifestError(
+            f"no .core files under {base} ({', '.join(LIBRARIES)}): the HDL "
+            "is part of the repository checkout, not of the installed package"
+        )
     return found
 
 
@@ -129,8 +138,9 @@ def _collect(c: Core, target: str, out: dict[Path, SourceFile], stack: tuple[str
             out.setdefault(path, SourceFile(path, ftype))
 
 
-def files(name: str, target: str = "default",
-          file_types: tuple[str, ...] = ("verilogSource",)) -> list[Path]:
+def files(
+    name: str, target: str = "default", file_types: tuple[str, ...] = ("verilogSource",)
+) -> list[Path]:
     """The files of `target` of core `name`, dependencies first, each once; only those
     of `file_types` (all types if empty)."""
     out: dict[Path, SourceFile] = {}

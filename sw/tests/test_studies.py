@@ -66,10 +66,10 @@ def test_cli_help_and_unknown_command(capsys):
 
 
 def test_every_area_config_names_existing_sources():
-    from ncu.paths import repo_root
-
     configs = area.all_configs()
     assert configs
     for cfg in configs:
+        assert cfg.sources, cfg.name
         for src in cfg.sources:
-            assert (repo_root() / src).is_file(), f"{cfg.name}: {src} missing"
+            assert src.is_file(), f"{cfg.name}: {src} missing"
+        assert any(f"module {cfg.top}" in src.read_text() for src in cfg.sources), cfg.name

@@ -25,7 +25,8 @@ from collections import defaultdict
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from ncu.paths import build_dir, repo_root
+from ncu import manifest
+from ncu.paths import build_dir
 
 FAMILIES = {"xc3s": "Spartan-3", "xc2vp": "Virtex-II Pro"}
 
@@ -44,14 +45,24 @@ COMB_MULT = {"MULT18X18"}
 
 @dataclass
 class AreaConfig:
-    """One synthesis run: `top` from `sources` (paths relative to the repository) with
-    `parameters`; `note` says what the configuration is for."""
+    """One synthesis run: the `synth` target of `core` (its manifest gives the files and
+    the toplevel; `unit` names another module of the core as the top) with `parameters`;
+    `note` says what the configuration is for."""
 
     name: str
-    top: str
-    sources: list[str]
+    core: str
     parameters: dict = field(default_factory=dict)
     note: str = ""
+    unit: str | None = None
+
+    @property
+    def top(self) -> str:
+        return self.unit or manifest.toplevel(self.core, "synth")
+
+    @property
+    def sources(self) -> list[Path]:
+        """Absolute paths of the files the manifest lists for synthesis."""
+        return manifest.files(self.core, "synth")
 
 
 def _is_sequential(cell_type: str) -> bool:
@@ -136,7 +147,7 @@ SYNTH = "synth_xilinx -flatten -family {family} -top {top}"
 def _fingerprint(cfg: AreaConfig, family: str) -> str:
     h = hashlib.sha256(f"{cfg.top}|{sorted(cfg.parameters.items())}|{family}|{SYNTH}".encode())
     for src in cfg.sources:
-        h.update((repo_root() / src).read_bytes())
+        h.update(src.read_bytes())
     return h.hexdigest()[:16]
 
 
@@ -150,11 +161,10 @@ def synthesize(cfg: AreaConfig, family: str = "xc3s", *, use_cache: bool = True)
         cached = json.loads(cache.read_text())
         if cached.get("fingerprint") == fp:
             return cached
-    root = repo_root()
     with tempfile.TemporaryDirectory() as tmp:
         netlist = Path(tmp) / "netlist.json"
         stat_file = Path(tmp) / "stat.json"
-        srcs = " ".join(str(root / s) for s in cfg.sources)
+        srcs = " ".join(str(s) for s in cfg.sources)
         # one chparam for all parameters: set one at a time, an in-between combination
         # would be elaborated and could fail the core's parameter checks
         sets = " ".join(f"-set {k} {v}" for k, v in cfg.parameters.items())

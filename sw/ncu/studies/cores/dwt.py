@@ -3,13 +3,10 @@ the cycles measured by sim/test_dwt.py::test_dwt_latency (make latency)."""
 
 from ncu.studies.area import AreaConfig
 
-_SRC = ["hdl/dwt/dwt_popcount.v", "hdl/dwt/dwt_mac.v", "hdl/dwt/dwt_median_par.v",
-        "hdl/dwt/dwt_median_ser.v", "hdl/dwt_db5_pipeline.v"]
-
 
 def _cfg(macs: int, style: int, width: int = 16, note: str = "") -> AreaConfig:
     median = "parallel" if style else "serial"
-    return AreaConfig(f"dwt_db5 {macs} MAC {median} median D{width}", "dwt_db5_pipeline", _SRC,
+    return AreaConfig(f"dwt_db5 {macs} MAC {median} median D{width}", "dwt_db5_pipeline",
                       {"C_WINDOW": 75, "C_MAX_LEVELS": 5, "C_DATA_WIDTH": width,
                        "C_MACS": macs, "C_MEDIAN_STYLE": style}, note=note)
 

@@ -2,37 +2,56 @@
 
 from ncu.studies.area import AreaConfig
 
-_COMMON = ["hdl/common/lzc.v", "hdl/fp/fp_stage.v"]
-_MUL = ["hdl/fp/fp32_mul.v", "hdl/fp/fp32_unpack.v", "hdl/fp/fp32_round.v",
-        "hdl/fp/fp_valid_pipe.v", *_COMMON]
-_ADD = ["hdl/fp/fp32_addsub.v", "hdl/fp/fp_valid_pipe.v", *_COMMON]
-_DIV = ["hdl/fp/fp32_div.v", "hdl/fp/fp32_unpack.v", "hdl/fp/fp32_round.v", *_COMMON]
-
 #: (radix bits, C_LATENCY) of the divider configurations
 DIV_CONFIGS = ((1, 28), (1, 29), (2, 15), (2, 16), (4, 9), (4, 10))
 
 AREA = (
-    [AreaConfig(f"fp32_addsub latency {lat}", "fp32_addsub", _ADD, {"C_LATENCY": lat},
-                note="default" if lat == 5 else "")
-     for lat in (1, 2, 3, 4, 5, 6)]
-    + [AreaConfig(f"fp32_mul latency {lat}", "fp32_mul", _MUL, {"C_LATENCY": lat},
-                  note="default" if lat == 4 else "")
-       for lat in (1, 2, 3, 4, 5)]
-    + [AreaConfig(f"fp32_div radix {k} latency {lat}", "fp32_div", _DIV,
-                  {"C_RADIX_BITS": k, "C_LATENCY": lat},
-                  note="default" if (k, lat) == (2, 16) else "")
-       for k, lat in DIV_CONFIGS]
+    [
+        AreaConfig(
+            f"fp32_addsub latency {lat}",
+            "fp",
+            unit="fp32_addsub",
+            parameters={"C_LATENCY": lat},
+            note="default" if lat == 5 else "",
+        )
+        for lat in (1, 2, 3, 4, 5, 6)
+    ]
+    + [
+        AreaConfig(
+            f"fp32_mul latency {lat}",
+            "fp",
+            unit="fp32_mul",
+            parameters={"C_LATENCY": lat},
+            note="default" if lat == 4 else "",
+        )
+        for lat in (1, 2, 3, 4, 5)
+    ]
+    + [
+        AreaConfig(
+            f"fp32_div radix {k} latency {lat}",
+            "fp",
+            unit="fp32_div",
+            parameters={"C_RADIX_BITS": k, "C_LATENCY": lat},
+            note="default" if (k, lat) == (2, 16) else "",
+        )
+        for k, lat in DIV_CONFIGS
+    ]
 )
 
 LATENCY = {
     "title": "binary32 cores (hdl/fp), 1000 operations issued back to back",
     "match": {"core": "fp32"},
-    "columns": [("core", "unit"), ("C_LATENCY", "C_LATENCY"), ("radix bits", "C_RADIX_BITS"),
-                ("default", "default"),
-                ("latency (clocks)", "latency_cycles"), ("clocks/op", "cycles_per_op"),
-                ("ops/clock", "ops_per_cycle")],
+    "columns": [
+        ("core", "unit"),
+        ("C_LATENCY", "C_LATENCY"),
+        ("radix bits", "C_RADIX_BITS"),
+        ("default", "default"),
+        ("latency (clocks)", "latency_cycles"),
+        ("clocks/op", "cycles_per_op"),
+        ("ops/clock", "ops_per_cycle"),
+    ],
     "reference": "MicroBlaze FPU (thesis): fadd/fmul 4 clocks, fdiv 28, one operation at a "
-                 "time, no subnormals; Xilinx Floating-Point Operator on Spartan-3: maximum "
-                 "latency about 13 (add), 6 (multiply with MULT18X18), 28 (divide), "
-                 "subnormals flushed to zero",
+    "time, no subnormals; Xilinx Floating-Point Operator on Spartan-3: maximum "
+    "latency about 13 (add), 6 (multiply with MULT18X18), 28 (divide), "
+    "subnormals flushed to zero",
 }

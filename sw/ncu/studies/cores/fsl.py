@@ -3,9 +3,9 @@
 from ncu.studies.area import AreaConfig
 
 AREA = [
-    AreaConfig("fsl_if depth 16", "fsl_if", ["hdl/fsl_if.v"], {"C_FSL_DEPTH": 16}),
-    AreaConfig("fsl_if depth 64", "fsl_if", ["hdl/fsl_if.v"], {"C_FSL_DEPTH": 64}),
-    AreaConfig("fsl_if depth 1024", "fsl_if", ["hdl/fsl_if.v"], {"C_FSL_DEPTH": 1024}),
+    AreaConfig("fsl_if depth 16", "fsl_if", {"C_FSL_DEPTH": 16}),
+    AreaConfig("fsl_if depth 64", "fsl_if", {"C_FSL_DEPTH": 64}),
+    AreaConfig("fsl_if depth 1024", "fsl_if", {"C_FSL_DEPTH": 1024}),
 ]
 
 LATENCY = {

@@ -6,7 +6,6 @@ sim/test_matinv.py's latency bench (`make latency`) measures each of them.
 
 from __future__ import annotations
 
-from ncu.paths import repo_root
 from ncu.studies.area import AreaConfig
 
 # the arithmetic of the default configuration: hdl/fp defaults, the dedicated reciprocal
@@ -43,13 +42,7 @@ STUDY_CONFIGS: list[tuple[str, dict, str]] = [
 ]
 
 
-def _sources() -> list[str]:
-    fp = sorted(p.relative_to(repo_root()).as_posix()
-                for p in (repo_root() / "hdl" / "fp").glob("*.v"))
-    return ["hdl/matinv6x6.v", "hdl/common/ram_sdp.v", "hdl/common/lzc.v", *fp]
-
-
-AREA = [AreaConfig(name, "matinv6x6", _sources(), params, note=note)
+AREA = [AreaConfig(name, "matinv6x6", params, note=note)
         for name, params, note in STUDY_CONFIGS]
 
 LATENCY = {

@@ -33,9 +33,6 @@ import struct
 
 from ncu.studies.area import AreaConfig
 
-SOURCES = ["hdl/opb_uart_buffered.v", "hdl/uart/uart_baud_gen.v", "hdl/common/fifo_fwft.v", "hdl/common/ram_sdp.v",
-           "hdl/uart/uart_tx.v", "hdl/uart/uart_rx.v"]
-
 #: binary record layout (struct format, big-endian): see the module docstring
 NAV_RECORD_FORMAT = ">2sBBdddf3f3fHH"
 NAV_RECORD_BYTES = struct.calcsize(NAV_RECORD_FORMAT)
@@ -83,7 +80,7 @@ def stall_per_epoch_s(record_bytes: int, fifo_depth: int, baud: float = BAUD,
 
 
 AREA = [
-    AreaConfig(f"opb_uart_buffered fifo {d}", "opb_uart_buffered", SOURCES,
+    AreaConfig(f"opb_uart_buffered fifo {d}", "opb_uart_buffered",
                {"C_TX_FIFO_DEPTH": d, "C_RX_FIFO_DEPTH": d},
                note="50 MHz, 115200 8N1; UART Lite v1.00b: 51 slices (thesis table 4.3)")
     for d in (16, 256, 4096)
