@@ -2,9 +2,11 @@
 // deep, configurable TX and RX FIFOs, so the XUartLite driver (and Linux's uartlite
 // driver) work unchanged while a whole navigation record fits the TX FIFO at once.
 //
-// Structure: this file is the OPB v2.0 slave, the registers and the interrupt; the
-// FIFOs are fifo_fwft (LUT RAM up to 32 words, block RAM above), the serial engines
-// uart_tx and uart_rx, both timed by uart_baud_gen (exact 16x baud tick).
+// Structure: this file is the OPB v2.0 slave face (address decode, acknowledge, read
+// data register); the registers, the interrupt, the FIFOs (fifo_fwft: LUT RAM up to 32
+// words, block RAM above) and the serial engines (uart_tx, uart_rx, timed by
+// uart_baud_gen's exact 16x baud tick) are uart_regs, shared with the AXI4-Lite face
+// axi_uart_buffered.
 //
 // Register map (offsets from C_BASEADDR; every register is in bits [7:0] of the 32-bit
 // word as the XUartLite driver accesses it, i.e. byte lane OPB_BE[0] = DBus[7:0]):
@@ -116,28 +118,6 @@ module opb_uart_buffered #(
     localparam [31:0] MAP_MASK = OFF_MASK & ~32'h0000_003F;   // offsets above the map
     localparam [31:0] BASE_HI  = C_BASEADDR & HI_MASK;
 
-    localparam integer TXCW = $clog2(C_TX_FIFO_DEPTH + 1);
-    localparam integer RXCW = $clog2(C_RX_FIFO_DEPTH + 1);
-    localparam integer TXLOG = $clog2(C_TX_FIFO_DEPTH);
-    localparam integer RXLOG = $clog2(C_RX_FIFO_DEPTH);
-    localparam integer DB = C_DATA_BITS;
-
-    // word offsets (OPB_ABus[5:2])
-    localparam [3:0] REG_RX     = 4'd0;
-    localparam [3:0] REG_TX     = 4'd1;
-    localparam [3:0] REG_STAT   = 4'd2;
-    localparam [3:0] REG_CTRL   = 4'd3;
-    localparam [3:0] REG_RXOCC  = 4'd4;
-    localparam [3:0] REG_TXOCC  = 4'd5;
-    localparam [3:0] REG_RXTHR  = 4'd6;
-    localparam [3:0] REG_IRQCFG = 4'd7;
-    localparam [3:0] REG_INFO   = 4'd8;
-    localparam [3:0] REG_LINE   = 4'd9;
-
-    localparam [7:0] VERSION = 8'h01;
-    localparam [31:0] INFO = {VERSION, 10'd0, C_ODD_PARITY[0], C_USE_PARITY[0],
-                              C_DATA_BITS[3:0], RXLOG[3:0], TXLOG[3:0]};
-
     initial begin
         if (C_HIGHADDR < C_BASEADDR || (SIZE & (SIZE - 33'd1)) != 33'd0 || SIZE < 33'd64
                 || SIZE > 33'h1_0000_0000 - 33'd1 || (C_BASEADDR & OFF_MASK) != 32'd0) begin
@@ -145,27 +125,13 @@ module opb_uart_buffered #(
                      C_BASEADDR, C_HIGHADDR);
             $finish;
         end
-        if (C_TX_FIFO_DEPTH < 16 || C_TX_FIFO_DEPTH > 32768
-                || (1 << TXLOG) != C_TX_FIFO_DEPTH) begin
-            $display("opb_uart_buffered: C_TX_FIFO_DEPTH = %0d, must be a power of two, 16..32768",
-                     C_TX_FIFO_DEPTH);
-            $finish;
-        end
-        if (C_RX_FIFO_DEPTH < 16 || C_RX_FIFO_DEPTH > 32768
-                || (1 << RXLOG) != C_RX_FIFO_DEPTH) begin
-            $display("opb_uart_buffered: C_RX_FIFO_DEPTH = %0d, must be a power of two, 16..32768",
-                     C_RX_FIFO_DEPTH);
-            $finish;
-        end
-        // C_DATA_BITS, C_USE_PARITY, C_ODD_PARITY: uart_tx / uart_rx;
-        // C_CLK_FREQ / C_BAUDRATE: uart_baud_gen
+        // the UART parameters: uart_regs
     end
 
     // ---------------------------------------------------------------- OPB decode
     reg         ack_q;
     reg  [31:0] dbus_q;
 
-    wire [3:0]  word   = OPB_ABus[5:2];
     wire        hit    = OPB_select && ((OPB_ABus & HI_MASK) == BASE_HI);
     wire        in_map = ((OPB_ABus & MAP_MASK) == 32'd0);
     // the clock after the request is the acknowledge clock of the same transfer
@@ -173,214 +139,41 @@ module opb_uart_buffered #(
     wire        rd     = start && OPB_RNW;
     wire        wr     = start && !OPB_RNW;
     wire [31:0] lanes  = {{8{OPB_BE[3]}}, {8{OPB_BE[2]}}, {8{OPB_BE[1]}}, {8{OPB_BE[0]}}};
-
-    wire rd0 = rd && in_map && OPB_BE[0];
-    wire wr0 = wr && in_map && OPB_BE[0];
-    wire wr1 = wr && in_map && OPB_BE[1];
-
-    wire rx_read   = rd0 && (word == REG_RX);
-    wire stat_read = rd0 && (word == REG_STAT);
-    wire line_read = rd0 && (word == REG_LINE);
-    wire tx_write  = wr0 && (word == REG_TX);
-    wire ctrl_wr   = wr0 && (word == REG_CTRL);
-    wire thr_wr0   = wr0 && (word == REG_RXTHR);
-    wire thr_wr1   = wr1 && (word == REG_RXTHR);
-    wire cfg_wr    = wr0 && (word == REG_IRQCFG);
-
-    // ---------------------------------------------------------------- engines
-    wire            tick;
-    wire [DB-1:0]   tx_head;
-    wire            tx_exists;
-    wire            tx_full;
-    wire [TXCW-1:0] tx_count;
-    wire            tx_take;
-    wire            tx_busy;
-    wire [DB-1:0]   rx_data;
-    wire            rx_valid;
-    wire            rx_perr;
-    wire            rx_ferr;
-    wire            rx_brk;
-    wire            rx_busy;
-    wire            rx_line;
-    wire [DB-1:0]   rx_head;
-    wire            rx_exists;
-    wire            rx_full;
-    wire [RXCW-1:0] rx_count;
-
-    // CTRL FIFO resets act at the edge of the write itself
-    wire tx_fifo_rst = OPB_Rst || (ctrl_wr && OPB_DBus[0]);
-    wire rx_fifo_rst = OPB_Rst || (ctrl_wr && OPB_DBus[1]);
-
-    uart_baud_gen #(
-        .C_CLK_FREQ (C_CLK_FREQ),
-        .C_BAUDRATE (C_BAUDRATE)
-    ) u_baud (
-        .clk  (OPB_Clk),
-        .rst  (OPB_Rst),
-        .tick (tick)
-    );
-
-    fifo_fwft #(
-        .C_WIDTH (DB),
-        .C_DEPTH (C_TX_FIFO_DEPTH)
-    ) u_tx_fifo (
-        .clk    (OPB_Clk),
-        .rst    (tx_fifo_rst),
-        .wr_en  (tx_write),
-        .din    (OPB_DBus[DB-1:0]),
-        .full   (tx_full),
-        .rd_en  (tx_take),
-        .dout   (tx_head),
-        .exists (tx_exists),
-        .count  (tx_count)
-    );
-
-    uart_tx #(
-        .C_DATA_BITS  (C_DATA_BITS),
-        .C_USE_PARITY (C_USE_PARITY),
-        .C_ODD_PARITY (C_ODD_PARITY)
-    ) u_tx (
-        .clk   (OPB_Clk),
-        .rst   (OPB_Rst),
-        .tick  (tick),
-        .data  (tx_head),
-        .valid (tx_exists),
-        .take  (tx_take),
-        .tx    (TX),
-        .busy  (tx_busy)
-    );
-
-    uart_rx #(
-        .C_DATA_BITS  (C_DATA_BITS),
-        .C_USE_PARITY (C_USE_PARITY),
-        .C_ODD_PARITY (C_ODD_PARITY)
-    ) u_rx (
-        .clk        (OPB_Clk),
-        .rst        (OPB_Rst),
-        .tick       (tick),
-        .rx         (RX),
-        .data       (rx_data),
-        .valid      (rx_valid),
-        .parity_err (rx_perr),
-        .frame_err  (rx_ferr),
-        .brk        (rx_brk),
-        .busy       (rx_busy),
-        .line       (rx_line)
-    );
-
-    fifo_fwft #(
-        .C_WIDTH (DB),
-        .C_DEPTH (C_RX_FIFO_DEPTH)
-    ) u_rx_fifo (
-        .clk    (OPB_Clk),
-        .rst    (rx_fifo_rst),
-        .wr_en  (rx_valid),
-        .din    (rx_data),
-        .full   (rx_full),
-        .rd_en  (rx_read),
-        .dout   (rx_head),
-        .exists (rx_exists),
-        .count  (rx_count)
-    );
+    wire [31:0] rdata;
+    wire        err;      // UART Lite's bus-error cases: no OPB error (see the header)
 
     // ---------------------------------------------------------------- registers
-    reg        ie_q;          // CTRL 0x10
-    reg        overrun_q;
-    reg        frame_q;
-    reg        parity_q;
-    reg        brk_q;
-    reg        tx_drop_q;
-    reg [15:0] rx_thr_q;
-    reg [1:0]  irq_mask_q;    // IRQ_CFG: [0] RX data, [1] TX empty
+    uart_regs #(
+        .C_CLK_FREQ      (C_CLK_FREQ),
+        .C_BAUDRATE      (C_BAUDRATE),
+        .C_DATA_BITS     (C_DATA_BITS),
+        .C_USE_PARITY    (C_USE_PARITY),
+        .C_ODD_PARITY    (C_ODD_PARITY),
+        .C_TX_FIFO_DEPTH (C_TX_FIFO_DEPTH),
+        .C_RX_FIFO_DEPTH (C_RX_FIFO_DEPTH)
+    ) u_regs (
+        .clk   (OPB_Clk),
+        .rst   (OPB_Rst),
+        .rd    (rd && in_map),
+        .wr    (wr && in_map),
+        .word  (OPB_ABus[5:2]),
+        .be    (OPB_BE),
+        .wdata (OPB_DBus),
+        .rdata (rdata),
+        .err   (err),
+        .rx    (RX),
+        .tx    (TX),
+        .irq   (Interrupt)
+    );
 
-    always @(posedge OPB_Clk) begin
-        if (OPB_Rst) begin
-            ie_q       <= 1'b0;
-            overrun_q  <= 1'b0;
-            frame_q    <= 1'b0;
-            parity_q   <= 1'b0;
-            brk_q      <= 1'b0;
-            tx_drop_q  <= 1'b0;
-            rx_thr_q   <= 16'd0;
-            irq_mask_q <= 2'b00;
-        end else begin
-            if (ctrl_wr) begin
-                ie_q <= OPB_DBus[4];
-            end
-            // sticky: a new event wins over the clearing read in the same clock
-            overrun_q <= (overrun_q && !stat_read) || (rx_valid && rx_full);
-            frame_q   <= (frame_q && !stat_read) || rx_ferr;
-            parity_q  <= (parity_q && !stat_read) || rx_perr;
-            brk_q     <= (brk_q && !line_read) || rx_brk;
-            tx_drop_q <= (tx_drop_q && !line_read) || (tx_write && tx_full);
-            if (thr_wr0) begin
-                rx_thr_q[7:0] <= OPB_DBus[7:0];
-            end
-            if (thr_wr1) begin
-                rx_thr_q[15:8] <= OPB_DBus[15:8];
-            end
-            if (cfg_wr) begin
-                irq_mask_q <= OPB_DBus[1:0];
-            end
-        end
-    end
-
-    wire        tx_empty = (tx_count == {TXCW{1'b0}});
-    wire [7:0]  stat = {parity_q, frame_q, overrun_q, ie_q, tx_full, tx_empty, rx_full,
-                        rx_exists};
-    wire [31:0] line = {27'd0, rx_line, rx_busy, tx_busy, tx_drop_q, brk_q};
-
-    // ---------------------------------------------------------------- read data
-    reg [31:0] rdata;
-
-    always @* begin
-        rdata = 32'd0;
-        if (in_map) begin
-            case (word)
-                REG_RX:     rdata = rx_exists ? {{(32-DB){1'b0}}, rx_head} : 32'd0;
-                REG_STAT:   rdata = {24'd0, stat};
-                REG_RXOCC:  rdata = {{(32-RXCW){1'b0}}, rx_count};
-                REG_TXOCC:  rdata = {{(32-TXCW){1'b0}}, tx_count};
-                REG_RXTHR:  rdata = {16'd0, rx_thr_q};
-                REG_IRQCFG: rdata = {30'd0, irq_mask_q};
-                REG_INFO:   rdata = INFO;
-                REG_LINE:   rdata = line;
-                default:    rdata = 32'd0;
-            endcase
-        end
-    end
-
+    // ---------------------------------------------------------------- acknowledge
     always @(posedge OPB_Clk) begin
         if (OPB_Rst) begin
             ack_q  <= 1'b0;
             dbus_q <= 32'd0;
         end else begin
             ack_q  <= start;
-            dbus_q <= rd ? (rdata & lanes) : 32'd0;
-        end
-    end
-
-    // ---------------------------------------------------------------- interrupt
-    reg  rx_pre_q;    // RX valid seen last clock (cleared by an RX read, as axi_uartlite)
-    reg  tx_pre_q;    // TX empty seen last clock (cleared by a TX write)
-    reg  thr_pre_q;
-    reg  irq_q;
-
-    wire thr_hit = (rx_thr_q != 16'd0) && ({{(17-RXCW){1'b0}}, rx_count} >= {1'b0, rx_thr_q});
-
-    always @(posedge OPB_Clk) begin
-        if (OPB_Rst) begin
-            rx_pre_q  <= 1'b0;
-            tx_pre_q  <= 1'b0;
-            thr_pre_q <= 1'b0;
-            irq_q     <= 1'b0;
-        end else begin
-            rx_pre_q  <= rx_exists && !rx_read;
-            tx_pre_q  <= tx_empty && !tx_write;
-            thr_pre_q <= thr_hit;
-            irq_q     <= ie_q && ((rx_exists && !rx_pre_q && !irq_mask_q[0]) ||
-                                  (tx_empty && !tx_pre_q && !irq_mask_q[1]) ||
-                                  (thr_hit && !thr_pre_q));
+            dbus_q <= (rd && in_map) ? (rdata & lanes) : 32'd0;
         end
     end
 
@@ -390,10 +183,9 @@ module opb_uart_buffered #(
     assign Sl_errAck  = 1'b0;
     assign Sl_retry   = 1'b0;
     assign Sl_toutSup = 1'b0;
-    assign Interrupt  = irq_q;
 
     // inputs the map does not use (lowRISC idiom: unused_* is exempt from lint)
-    wire unused_inputs = ^{OPB_seqAddr, OPB_ABus[1:0], OPB_DBus[31:16]};
+    wire unused_inputs = ^{OPB_seqAddr, OPB_ABus[1:0], err};
 
 endmodule
 

@@ -6,7 +6,7 @@
 set -uo pipefail
 cd "$(dirname "$0")/.."
 
-libs=(-y hdl -y hdl/common -y hdl/fp -y hdl/uart -y hdl/dwt -y hdl/matinv)
+libs=(-y hdl -y hdl/common -y hdl/fp -y hdl/uart -y hdl/dwt -y hdl/matinv -y hdl/axi)
 status=0
 count=0
 for f in hdl/*.v hdl/*/*.v; do
