@@ -170,9 +170,12 @@ async def registers(dut) -> None:
     assert not await tb.rd(LINE) & LN_TX_DROP               # cleared by the read
     sb = Scoreboard("tx line", tb.log)
     sb.expect_many(okay)
-    got = await tb.within(tb.uart_out.read(len(okay)), len(okay) + 2)
-    for b in got:
-        sb.check(b)
+
+    async def line_out() -> None:
+        for _ in okay:
+            sb.check((await tb.uart_out.read(1))[0])
+
+    await tb.within(line_out(), len(okay) + 2)
     await Timer(int(2 * tb.frame_ns), "ns")
     assert tb.uart_out.count() == 0, "bytes beyond the accepted ones on the line"
     sb.assert_done()
@@ -246,6 +249,46 @@ async def full_duplex(dut, traffic: tuple[str, str]) -> None:
     tb.finish()
 
 
+@cocotb.test()
+async def rdl_map(dut) -> None:
+    """The RTL against the register description hdl/uart/uart_regs.rdl (run with the
+    default parameters, which the description's reset values assume): every register
+    at its address reads its description's reset value after reset (write-only ones
+    read 0; the empty RX FIFO with SLVERR), the read/write fields take ones and zeros,
+    and nothing between the registers and the end of the map answers."""
+    from ncu import regmap
+
+    tb = TB(dut)
+    await tb.reset()
+    regs = regmap.load()
+    assert regs, "no registers in the description"
+    checked = 0
+    for r in regs:
+        resp = AxiResp.SLVERR if r.name == "RX_FIFO" else AxiResp.OKAY
+        got = await tb.rd(r.offset, resp)
+        exp = r.reset_read()
+        assert got == exp, f"{r.name} @0x{r.offset:02x}: 0x{got:08x}, description 0x{exp:08x}"
+        checked += 1
+    for r in regs:
+        if r.rw_mask():
+            await tb.wr(r.offset, 0xFFFF_FFFF)
+            assert await tb.rd(r.offset) == r.rw_mask(), r.name
+            await tb.wr(r.offset, 0)
+            assert await tb.rd(r.offset) == 0, r.name
+            checked += 1
+    used = {r.offset for r in regs}
+    for off in range(0, 0x40, 4):
+        if off not in used:
+            await tb.wr(off, 0xFFFF_FFFF)
+            assert await tb.rd(off) == 0, f"0x{off:02x} is not in the description"
+    for r in regs:                                    # the holes changed nothing
+        if r.readable and r.name != "RX_FIFO":
+            assert await tb.rd(r.offset) == r.reset_read(), r.name
+    tb.log.info("%d register checks against %s", checked, regmap.UART_RDL)
+    assert checked >= len(regs)
+    tb.finish()
+
+
 # ============================================================================ pytest
 FAST = {"C_S_AXI_ACLK_FREQ_HZ": 50_000_000, "C_BAUDRATE": 781_250}   # 64 clocks per bit
 CONFIGS = {
@@ -257,4 +300,12 @@ CONFIGS = {
 
 @pytest.mark.parametrize("cfg", list(CONFIGS), ids=list(CONFIGS))
 def test_axi_uart(cfg: str) -> None:
-    harness.run(core=CORE, module="test_axi_uart", parameters=CONFIGS[cfg])
+    harness.run(core=CORE, module="test_axi_uart", parameters=CONFIGS[cfg],
+                testcase=["registers", "full_duplex"])
+
+
+def test_axi_uart_rdl() -> None:
+    """The RTL at its default parameters against the SystemRDL description."""
+    harness.run(core=CORE, module="test_axi_uart", parameters={**FAST, "C_TX_FIFO_DEPTH": 256,
+                                                               "C_RX_FIFO_DEPTH": 256},
+                testcase="rdl_map")

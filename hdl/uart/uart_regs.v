@@ -60,17 +60,18 @@ module uart_regs #(
     localparam integer RXLOG = $clog2(C_RX_FIFO_DEPTH);
     localparam integer DB    = C_DATA_BITS;
 
-    // word offsets (address bits [5:2])
-    localparam [3:0] REG_RX     = 4'd0;
-    localparam [3:0] REG_TX     = 4'd1;
-    localparam [3:0] REG_STAT   = 4'd2;
-    localparam [3:0] REG_CTRL   = 4'd3;
-    localparam [3:0] REG_RXOCC  = 4'd4;
-    localparam [3:0] REG_TXOCC  = 4'd5;
-    localparam [3:0] REG_RXTHR  = 4'd6;
-    localparam [3:0] REG_IRQCFG = 4'd7;
-    localparam [3:0] REG_INFO   = 4'd8;
-    localparam [3:0] REG_LINE   = 4'd9;
+    // word offsets (address bits [5:2]), named as in the register description
+    // uart_regs.rdl (sw/tests/test_uart_rdl.py checks them against it)
+    localparam [3:0] REG_RX_FIFO = 4'd0;
+    localparam [3:0] REG_TX_FIFO = 4'd1;
+    localparam [3:0] REG_STAT    = 4'd2;
+    localparam [3:0] REG_CTRL    = 4'd3;
+    localparam [3:0] REG_RX_OCC  = 4'd4;
+    localparam [3:0] REG_TX_OCC  = 4'd5;
+    localparam [3:0] REG_RX_THR  = 4'd6;
+    localparam [3:0] REG_IRQ_CFG = 4'd7;
+    localparam [3:0] REG_INFO    = 4'd8;
+    localparam [3:0] REG_LINE    = 4'd9;
 
     localparam [7:0]  VERSION = 8'h01;
     localparam [31:0] INFO = {VERSION, 10'd0, C_ODD_PARITY[0], C_USE_PARITY[0],
@@ -98,14 +99,14 @@ module uart_regs #(
     wire wr0 = wr && be[0];
     wire wr1 = wr && be[1];
 
-    wire rx_read   = rd0 && (word == REG_RX);
+    wire rx_read   = rd0 && (word == REG_RX_FIFO);
     wire stat_read = rd0 && (word == REG_STAT);
     wire line_read = rd0 && (word == REG_LINE);
-    wire tx_write  = wr0 && (word == REG_TX);
+    wire tx_write  = wr0 && (word == REG_TX_FIFO);
     wire ctrl_wr   = wr0 && (word == REG_CTRL);
-    wire thr_wr0   = wr0 && (word == REG_RXTHR);
-    wire thr_wr1   = wr1 && (word == REG_RXTHR);
-    wire cfg_wr    = wr0 && (word == REG_IRQCFG);
+    wire thr_wr0   = wr0 && (word == REG_RX_THR);
+    wire thr_wr1   = wr1 && (word == REG_RX_THR);
+    wire cfg_wr    = wr0 && (word == REG_IRQ_CFG);
 
     // ---------------------------------------------------------------- engines
     wire            tick;
@@ -255,15 +256,15 @@ module uart_regs #(
     // ---------------------------------------------------------------- read data
     always @* begin
         case (word)
-            REG_RX:     rdata = rx_exists ? {{(32-DB){1'b0}}, rx_head} : 32'd0;
-            REG_STAT:   rdata = {24'd0, stat};
-            REG_RXOCC:  rdata = {{(32-RXCW){1'b0}}, rx_count};
-            REG_TXOCC:  rdata = {{(32-TXCW){1'b0}}, tx_count};
-            REG_RXTHR:  rdata = {16'd0, rx_thr_q};
-            REG_IRQCFG: rdata = {30'd0, irq_mask_q};
-            REG_INFO:   rdata = INFO;
-            REG_LINE:   rdata = line;
-            default:    rdata = 32'd0;
+            REG_RX_FIFO: rdata = rx_exists ? {{(32-DB){1'b0}}, rx_head} : 32'd0;
+            REG_STAT:    rdata = {24'd0, stat};
+            REG_RX_OCC:  rdata = {{(32-RXCW){1'b0}}, rx_count};
+            REG_TX_OCC:  rdata = {{(32-TXCW){1'b0}}, tx_count};
+            REG_RX_THR:  rdata = {16'd0, rx_thr_q};
+            REG_IRQ_CFG: rdata = {30'd0, irq_mask_q};
+            REG_INFO:    rdata = INFO;
+            REG_LINE:    rdata = line;
+            default:     rdata = 32'd0;
         endcase
     end
 

@@ -1,0 +1,1 @@
+../../../../hdl/dwt_db5_pipeline.v

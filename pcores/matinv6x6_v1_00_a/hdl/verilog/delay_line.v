@@ -1,0 +1,1 @@
+../../../../hdl/common/delay_line.v

@@ -1,0 +1,1 @@
+../../../../hdl/fp/fp32_addsub.v

@@ -1,0 +1,1 @@
+../../../../hdl/fp/fp_valid_pipe.v

@@ -1,0 +1,1 @@
+../../../../hdl/common/ram_sdp.v

@@ -1,0 +1,1 @@
+../../../../hdl/common/fifo_fwft.v

@@ -1,0 +1,1 @@
+../../../../hdl/common/lzc.v

@@ -1,0 +1,1 @@
+../../../../hdl/opb_uart_buffered.v

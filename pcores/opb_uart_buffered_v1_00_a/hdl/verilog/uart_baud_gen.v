@@ -1,0 +1,1 @@
+../../../../hdl/uart/uart_baud_gen.v

@@ -1,0 +1,1 @@
+../../../../hdl/uart/uart_regs.v

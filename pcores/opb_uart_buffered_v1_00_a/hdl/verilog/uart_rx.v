@@ -1,0 +1,1 @@
+../../../../hdl/uart/uart_rx.v
