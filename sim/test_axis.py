@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 from cocotb.clock import Clock
 from cocotb.triggers import ClockCycles, FallingEdge, with_timeout
-from cocotbext.axi import AxiStreamBus, AxiStreamFrame, AxiStreamSink, AxiStreamSource
+from cocotbext.axi import AxiStreamBus, AxiStreamFrame, AxiStreamSink, AxiStreamSource  # type: ignore[import-untyped]
 
 import harness
 from bfm.fsl import Scoreboard
@@ -34,7 +34,7 @@ from ncu import wavelet as wv
 from ncu.linalg import gauss_jordan_inv_status, to_words
 
 PERIOD_NS = 10
-Word = tuple[int, int]          # (data, FSL control bit)
+Word = tuple[int, int]  # (data, FSL control bit)
 
 
 def _random_pauses(seed: int, p: float):
@@ -68,19 +68,40 @@ class TB:
         assert len(dut.s_axis_tdata) == 32 and len(dut.m_axis_tdata) == 32
         dut.aresetn.value = 0
         Clock(dut.aclk, PERIOD_NS, unit="ns").start(start_high=False)
-        self.source = AxiStreamSource(AxiStreamBus.from_prefix(dut, "s_axis"), dut.aclk,
-                                      dut.aresetn, reset_active_level=False, byte_size=32)
-        self.sink = AxiStreamSink(AxiStreamBus.from_prefix(dut, "m_axis"), dut.aclk,
-                                  dut.aresetn, reset_active_level=False, byte_size=32)
+        self.source = AxiStreamSource(
+            AxiStreamBus.from_prefix(dut, "s_axis"),
+            dut.aclk,
+            dut.aresetn,
+            reset_active_level=False,
+            byte_size=32,
+        )
+        self.sink = AxiStreamSink(
+            AxiStreamBus.from_prefix(dut, "m_axis"),
+            dut.aclk,
+            dut.aresetn,
+            reset_active_level=False,
+            byte_size=32,
+        )
         rst = dict(reset=dut.aresetn, reset_active_level=False, log=self.log)
-        self.out_check = HandshakeChecker("m_axis", dut.aclk, dut.m_axis_tvalid,
-                                          dut.m_axis_tready,
-                                          [dut.m_axis_tdata, dut.m_axis_tlast], **rst)
-        self.in_check = HandshakeChecker("s_axis", dut.aclk, dut.s_axis_tvalid,
-                                         dut.s_axis_tready,
-                                         [dut.s_axis_tdata, dut.s_axis_tlast], **rst)
+        self.out_check = HandshakeChecker(
+            "m_axis",
+            dut.aclk,
+            dut.m_axis_tvalid,
+            dut.m_axis_tready,
+            [dut.m_axis_tdata, dut.m_axis_tlast],
+            **rst,
+        )
+        self.in_check = HandshakeChecker(
+            "s_axis",
+            dut.aclk,
+            dut.s_axis_tvalid,
+            dut.s_axis_tready,
+            [dut.s_axis_tdata, dut.s_axis_tlast],
+            **rst,
+        )
         self.sb = Scoreboard("m_axis", self.log, fmt=_fmt)
         self.frames_out = 0
+        self.backpressure = False
         cocotb.start_soon(self._collect())
 
     async def _collect(self) -> None:
@@ -93,6 +114,7 @@ class TB:
 
     def set_traffic(self, traffic: tuple[str, str]) -> None:
         seed = cocotb.RANDOM_SEED
+        self.backpressure = traffic[1] != "none"
         idle, bp = (PAUSES[t] for t in traffic)
         self.source.set_pause_generator(idle(seed) if idle else None)
         self.sink.set_pause_generator(bp(seed + 1) if bp else None)
@@ -117,7 +139,7 @@ class TB:
         burst: list[int] = []
         for data, control in words:
             burst.append(data)
-            if control:                     # TLAST on every control word
+            if control:  # TLAST on every control word
                 self.source.send_nowait(AxiStreamFrame(burst))
                 burst = []
         assert not burst
@@ -125,12 +147,20 @@ class TB:
     async def finish(self, cycles: int) -> None:
         await with_timeout(self.source.wait(), cycles * PERIOD_NS, "ns")
         await with_timeout(self.sb.wait_done(), cycles * PERIOD_NS, "ns")
-        await ClockCycles(self.dut.aclk, 50)           # anything extra would come now
+        await ClockCycles(self.dut.aclk, 50)  # anything extra would come now
         self.sb.assert_done()
         self.out_check.assert_clean()
+        if self.backpressure:
+            # words waited for TREADY: TVALID does not wait for TREADY (a face whose
+            # TVALID followed TREADY would never show a stall)
+            assert self.out_check.stalls > 0, "back-pressure applied, no m_axis stall seen"
         self.in_check.assert_clean()
-        self.log.info("%d output frames; m_axis stalls %d, s_axis stalls %d",
-                      self.frames_out, self.out_check.stalls, self.in_check.stalls)
+        self.log.info(
+            "%d output frames; m_axis stalls %d, s_axis stalls %d",
+            self.frames_out,
+            self.out_check.stalls,
+            self.in_check.stalls,
+        )
 
 
 # ============================================================================ matinv6x6
@@ -164,10 +194,10 @@ async def matinv_frames(dut, traffic: tuple[str, str]) -> None:
     await tb.reset()
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
     mats = [kalman_spd(rng) for _ in range(5)]
-    mats.insert(2, np.zeros((6, 6), dtype=np.float32))            # singular: status bit 0
+    mats.insert(2, np.zeros((6, 6), dtype=np.float32))  # singular: status bit 0
     frames = [matrix_words(a) for a in mats]
     expected = [inverse_words(a, pivot) for a in mats]
-    cut = matrix_words(kalman_spd(rng))[:20]                       # truncated after 20
+    cut = matrix_words(kalman_spd(rng))[:20]  # truncated after 20
     frames.insert(4, cut)
     expected[4] = inverse_words(mats[4], pivot, discards=1)
     for e in expected:
@@ -202,14 +232,14 @@ async def dwt_frames(dut, traffic: tuple[str, str]) -> None:
         return [(header, 1)] + [(int(v) & 0xFFFFFFFF, 0) for v in x]
 
     frames: list[list[Word]] = []
-    for k, (levels, mode) in enumerate([(5, "soft"), (3, "hard"), (4, "coefficients"),
-                                        (0, "soft"), (5, "none"), (2, "soft")]):
+    for k, (levels, mode) in enumerate(
+        [(5, "soft"), (3, "hard"), (4, "coefficients"), (0, "soft"), (5, "none"), (2, "soft")]
+    ):
         header = wv.frame_header(levels, mode, tag=0x10 + k)
         x = window()
         frames.append(frame(header, x))
-        tb.sb.expect_many(wv.core_frame(header, x, data_width=d, window=n,
-                                        max_levels=max_levels))
-        if k == 3:                                         # after the bad header
+        tb.sb.expect_many(wv.core_frame(header, x, data_width=d, window=n, max_levels=max_levels))
+        if k == 3:  # after the bad header
             cut_header = wv.frame_header(3, "soft", tag=0x77)
             frames.append(frame(cut_header, window()[:30]))
             tb.sb.expect(((0x77 << 8) | wv.STATUS_TRUNCATED, 1))
@@ -228,5 +258,6 @@ CORES = {
 @pytest.mark.parametrize("core", list(CORES))
 def test_axis(core: str, framing: int) -> None:
     test, params = CORES[core]
-    harness.run(core=core, module="test_axis", parameters={**params, "C_FRAMING": framing},
-                testcase=test)
+    harness.run(
+        core=core, module="test_axis", parameters={**params, "C_FRAMING": framing}, testcase=test
+    )

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# make setup: system tools (Icarus Verilog, Yosys, a C++ toolchain for Verilator
+# make setup: system tools (Icarus Verilog, Yosys, a C/C++ toolchain for Verilator
 # builds) and the pinned Python environment in .venv. Idempotent: does only what is
 # missing. Usage: tools/setup.sh <venv-dir> <python>
 set -euo pipefail
@@ -9,9 +9,9 @@ cd "$(dirname "$0")/.."
 
 # ---- system tools -----------------------------------------------------------------
 # command -> Debian package
-declare -A pkg=([iverilog]=iverilog [yosys]=yosys [g++]=g++ [make]=make)
+declare -A pkg=([iverilog]=iverilog [yosys]=yosys [g++]=g++ [gcc]=gcc [make]=make)
 missing=()
-for cmd in iverilog yosys g++ make; do
+for cmd in iverilog yosys g++ gcc make; do
     command -v "$cmd" >/dev/null 2>&1 || missing+=("${pkg[$cmd]}")
 done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -20,14 +20,24 @@ def _value(signal) -> str:
 class HandshakeChecker:
     """Watches one channel: `valid`, `ready` and the `payload` signals of its sender."""
 
-    def __init__(self, name: str, clk, valid, ready, payload: list, *, reset=None,
-                 reset_active_level: bool = True, log=None) -> None:
+    def __init__(
+        self,
+        name: str,
+        clk,
+        valid,
+        ready,
+        payload: list,
+        *,
+        reset=None,
+        reset_active_level: bool = True,
+        log=None,
+    ) -> None:
         self.name, self.clk, self.valid, self.ready = name, clk, valid, ready
         self.payload = payload
         self.reset, self.reset_level = reset, reset_active_level
         self.log = log
         self.transfers = 0
-        self.stalls = 0           # edges with VALID high and READY low
+        self.stalls = 0  # edges with VALID high and READY low
         self.violations: list[str] = []
         self._task = cocotb.start_soon(self._run())
 
@@ -73,4 +83,5 @@ class HandshakeChecker:
     def assert_clean(self, min_transfers: int = 1) -> None:
         assert not self.violations, self.violations[0]
         assert self.transfers >= min_transfers, (
-            f"{self.name}: {self.transfers} transfers, expected at least {min_transfers}")
+            f"{self.name}: {self.transfers} transfers, expected at least {min_transfers}"
+        )

@@ -17,15 +17,15 @@ class HeaderError(Exception):
 @dataclass(frozen=True)
 class Parameter:
     name: str
-    kind: str          # "integer" or the packed range, e.g. "[31:0]"
-    default: str       # the default expression as written
+    kind: str  # "integer" or the packed range, e.g. "[31:0]"
+    default: str  # the default expression as written
 
 
 @dataclass(frozen=True)
 class Port:
     name: str
-    direction: str     # "input", "output" or "inout"
-    msb: int | None    # None for a scalar
+    direction: str  # "input", "output" or "inout"
+    msb: int | None  # None for a scalar
     lsb: int | None
 
 
@@ -61,9 +61,13 @@ def evaluate(expr: str, env: dict[str, int]) -> int:
     """A constant Verilog expression: sized / unsized literals, parameters, + - * /,
     comparisons and ?: (what the project's parameter defaults use)."""
     e = expr.strip()
-    e = re.sub(r"(\d+)?'([sS]?)([hHdDbBoO])([0-9a-fA-F_xXzZ]+)",
-               lambda m: str(int(m.group(4).replace("_", ""),
-                                 {"h": 16, "d": 10, "b": 2, "o": 8}[m.group(3).lower()])), e)
+    e = re.sub(
+        r"(\d+)?'([sS]?)([hHdDbBoO])([0-9a-fA-F_xXzZ]+)",
+        lambda m: str(
+            int(m.group(4).replace("_", ""), {"h": 16, "d": 10, "b": 2, "o": 8}[m.group(3).lower()])
+        ),
+        e,
+    )
     e = e.replace("_", "") if re.fullmatch(r"[\d_]+", e) else e
     m = re.fullmatch(r"\(?(.+?)\)?\s*\?\s*(.+?)\s*:\s*(.+)", e)
     if m:
@@ -93,7 +97,9 @@ def read(path: Path, module: str | None = None) -> ModuleHeader:
 
 def _split_top(text: str) -> list[str]:
     """Split at commas outside parentheses / brackets."""
-    parts, depth, cur = [], 0, []
+    parts: list[str] = []
+    depth = 0
+    cur: list[str] = []
     for ch in text:
         if ch in "([{":
             depth += 1
@@ -115,16 +121,23 @@ def _parameters(text: str) -> list[Parameter]:
         m = re.fullmatch(r"parameter\s+(integer|\[[^\]]+\])?\s*(\w+)\s*=\s*(.+)", item, re.S)
         if not m:
             raise HeaderError(f"parameter declaration not understood: {item!r}")
-        out.append(Parameter(m.group(2), (m.group(1) or "integer").replace(" ", ""),
-                             " ".join(m.group(3).split())))
+        out.append(
+            Parameter(
+                m.group(2), (m.group(1) or "integer").replace(" ", ""), " ".join(m.group(3).split())
+            )
+        )
     return out
 
 
 def _ports(text: str) -> list[Port]:
     out: list[Port] = []
     for item in _split_top(text):
-        m = re.fullmatch(r"(input|output|inout)\s+(?:wire|reg)?\s*(\[([^:\]]+):([^\]]+)\])?"
-                         r"\s*(\w+)", item, re.S)
+        m = re.fullmatch(
+            r"(input|output|inout)\s+(?:wire|reg)?\s*(\[([^:\]]+):([^\]]+)\])?"
+            r"\s*(\w+)",
+            item,
+            re.S,
+        )
         if not m:
             raise HeaderError(f"port declaration not understood: {item!r}")
         msb = lsb = None
@@ -141,5 +154,6 @@ def _maybe_int(v: str | None) -> int | None:
 
 
 def _symbolic(v: str) -> int:
-    raise HeaderError(f"port range {v!r} is not a constant (give the module's "
-                      "parameters to evaluate it)")
+    raise HeaderError(
+        f"port range {v!r} is not a constant (give the module's parameters to evaluate it)"
+    )

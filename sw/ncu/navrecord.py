@@ -38,6 +38,17 @@ def fletcher16(data: bytes) -> int:
 
 def pack(f: NavFields) -> bytes:
     """The 60-byte record of `f` (float32 fields rounded to nearest, as C's cast)."""
-    body = struct.pack(NAV_RECORD_FORMAT[:-1], SYNC, RECORD_ID, NAV_RECORD_BYTES - 8, f.t,
-                       f.lat, f.lon, f.h, *f.v_enu, *f.rph, f.status)
+    body = struct.pack(
+        NAV_RECORD_FORMAT[:-1],
+        SYNC,
+        RECORD_ID,
+        NAV_RECORD_BYTES - 8,
+        f.t,
+        f.lat,
+        f.lon,
+        f.h,
+        *f.v_enu,
+        *f.rph,
+        f.status,
+    )
     return body + struct.pack(">H", fletcher16(body[2:]))

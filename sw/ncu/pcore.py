@@ -42,8 +42,11 @@ def pao_path(core: str) -> Path:
 
 def pao_text(core: str) -> str:
     """The .pao of `core`: its manifest's files, dependencies first."""
-    lines = [f"## {core}: source files, in compile order (generated from the FuseSoC",
-             f"## manifest by `python -m ncu.pcore`; do not edit)", ""]
+    lines = [
+        f"## {core}: source files, in compile order (generated from the FuseSoC",
+        "## manifest by `python -m ncu.pcore`; do not edit)",
+        "",
+    ]
     for path in manifest.files(core, "default"):
         lines.append(f"lib {library(core)} {path.stem} verilog")
     return "\n".join(lines) + "\n"
@@ -62,16 +65,18 @@ def sync(core: str) -> None:
 
 @dataclass(frozen=True)
 class MpdLine:
-    kind: str                  # BUS_INTERFACE, PARAMETER, PORT, OPTION
-    name: str                  # the name before '=' (BUS_INTERFACE: its BUS value)
-    value: str                 # the value after '=' (BUS_INTERFACE: "")
+    kind: str  # BUS_INTERFACE, PARAMETER, PORT, OPTION
+    name: str  # the name before '=' (BUS_INTERFACE: its BUS value)
+    value: str  # the value after '=' (BUS_INTERFACE: "")
     attrs: dict[str, str]
 
 
 def _split_attrs(text: str) -> list[str]:
-    parts, depth, cur = [], 0, []
+    parts: list[str] = []
+    depth = 0
+    cur: list[str] = []
     for ch in text:
-        depth += ch in "([" 
+        depth += ch in "(["
         depth -= ch in ")]"
         if ch == "," and depth == 0:
             parts.append("".join(cur).strip())
@@ -108,8 +113,10 @@ def read_mpd(path: Path) -> list[MpdLine]:
 def main() -> None:
     for core in CORES:
         sync(core)
-        print(f"{pao_path(core).relative_to(repo_root())}: "
-              f"{len(manifest.files(core, 'default'))} files")
+        print(
+            f"{pao_path(core).relative_to(repo_root())}: "
+            f"{len(manifest.files(core, 'default'))} files"
+        )
 
 
 if __name__ == "__main__":

@@ -46,6 +46,16 @@ class Register:
         return sum(f.mask for f in self.fields if f.readable and f.writable)
 
 
+def _reset(field: object) -> int:
+    """A field's reset value (0 when it has none; a constant in this map)."""
+    value = field.get_property("reset")  # type: ignore[attr-defined]
+    if value is None:
+        return 0
+    if not isinstance(value, int):
+        raise ValueError(f"reset of {field} is not a constant")
+    return value
+
+
 def load(path: Path | None = None) -> list[Register]:
     """The registers of the top address map in `path` (default: the UART's)."""
     from systemrdl import RDLCompiler
@@ -60,8 +70,16 @@ def load(path: Path | None = None) -> list[Register]:
             fields = []
             for f in node.fields():
                 assert isinstance(f, FieldNode)
-                fields.append(Field(f.inst_name, f.lsb, f.msb, f.is_sw_readable,
-                                    f.is_sw_writable, int(f.get_property("reset") or 0),
-                                    bool(f.get_property("rclr"))))
+                fields.append(
+                    Field(
+                        f.inst_name,
+                        f.lsb,
+                        f.msb,
+                        f.is_sw_readable,
+                        f.is_sw_writable,
+                        _reset(f),
+                        bool(f.get_property("rclr")),
+                    )
+                )
             regs.append(Register(node.inst_name, node.address_offset, tuple(fields)))
     return regs

@@ -18,7 +18,6 @@ from __future__ import annotations
 import re
 
 import numpy as np
-import pytest
 import verilated as v
 
 from ncu import wavelet as wv
@@ -27,7 +26,6 @@ from ncu.navrecord import NavFields, pack
 
 C = v.ROOT / "sw" / "tests" / "c"
 D = v.DRIVERS
-
 
 
 def kalman_spd(rng: np.random.Generator) -> np.ndarray:
@@ -39,8 +37,12 @@ def kalman_spd(rng: np.random.Generator) -> np.ndarray:
 
 
 def test_matinv6x6_driver() -> None:
-    exe = v.build("app_matinv", core="matinv6x6", host="host_fsl",
-                  c_sources=[D / "matinv6x6.c", C / "app_matinv.c"])
+    exe = v.build(
+        "app_matinv",
+        core="matinv6x6",
+        host="host_fsl",
+        c_sources=[D / "matinv6x6.c", C / "app_matinv.c"],
+    )
     rng = np.random.default_rng(14)
     mats = [kalman_spd(rng) for _ in range(8)] + [np.zeros((6, 6), np.float32)]
     stdin = "\n".join(" ".join(f"{w:08x}" for w in to_words(a)) for a in mats) + "\n"
@@ -57,20 +59,27 @@ def test_matinv6x6_driver() -> None:
             ref = np.linalg.inv(a.astype(np.float64))
             x = np.array(words, dtype=np.uint32).view(np.float32).reshape(6, 6)
             assert np.max(np.abs(x - ref)) <= 1e-3 * np.max(np.abs(ref))
-    cycles = int(re.search(r"(\d+) cycles", err).group(1))
+    m = re.search(r"(\d+) cycles", err)
+    assert m, err
+    cycles = int(m.group(1))
     assert 0 < cycles < 50_000
 
 
 def test_dwt_db5_driver() -> None:
     n, max_levels = 75, 5
-    exe = v.build("app_dwt", core="dwt_db5_pipeline", host="host_fsl",
-                  c_sources=[D / "dwt_db5.c", C / "app_dwt.c"],
-                  parameters={"C_WINDOW": n, "C_MAX_LEVELS": max_levels, "C_MACS": 10})
+    exe = v.build(
+        "app_dwt",
+        core="dwt_db5_pipeline",
+        host="host_fsl",
+        c_sources=[D / "dwt_db5.c", C / "app_dwt.c"],
+        parameters={"C_WINDOW": n, "C_MAX_LEVELS": max_levels, "C_MACS": 10},
+    )
     rng = np.random.default_rng(14)
     fmt = wv.fixed_format(16)
     frames = []
-    for k, (levels, mode) in enumerate([(5, "soft"), (3, "hard"), (4, "none"),
-                                        (5, "coefficients"), (0, "soft"), (4, "soft")]):
+    for k, (levels, mode) in enumerate(
+        [(5, "soft"), (3, "hard"), (4, "none"), (5, "coefficients"), (0, "soft"), (4, "soft")]
+    ):
         t = np.arange(n)
         x = 0.4 * fmt.sample_max * np.sin(2 * np.pi * rng.uniform(0.005, 0.05) * t)
         x += 0.05 * fmt.sample_max * rng.standard_normal(n)
@@ -78,7 +87,8 @@ def test_dwt_db5_driver() -> None:
         frames.append((levels, mode, 0x20 + k, x))
     lines = [f"{n} {max_levels}"] + [
         f"{lv} {wv.MODES[md]} {tag} " + " ".join(str(int(s)) for s in x)
-        for lv, md, tag, x in frames]
+        for lv, md, tag, x in frames
+    ]
     out, _ = v.run(exe, "\n".join(lines) + "\n")
     rows = out.strip().split("\n")
     assert len(rows) == 2 * len(frames), out[-300:]
@@ -93,27 +103,47 @@ def test_dwt_db5_driver() -> None:
         assert int(m.group(1), 16) == model[-1][0]
         assert int(m.group(2)) == int(levels != 0)
         if levels != 0:
-            assert int(m.group(3)) == len(exp_words)   # ncu_dwt_output_words
+            assert int(m.group(3)) == len(exp_words)  # ncu_dwt_output_words
 
 
 def test_uart_driver() -> None:
-    params = {"C_S_AXI_ACLK_FREQ_HZ": 50_000_000, "C_BAUDRATE": 781_250,
-              "C_TX_FIFO_DEPTH": 64, "C_RX_FIFO_DEPTH": 64}
-    exe = v.build("app_uart", core="axi_uart_buffered", host="host_axil",
-                  c_sources=[D / "uart_buffered.c", D / "nav_record.c", C / "app_uart.c"],
-                  parameters=params)
-    records = [NavFields(t=345600.0 + k / 75, lat=0.7853981634 + 1e-7 * k,
-                         lon=-1.2915436465 - 2e-7 * k, h=12345.678 + 0.1 * k,
-                         v_enu=(-12.345, 23.456 + k, -0.123), rph=(0.01234, -0.02345, 3.14159),
-                         status=0x00FF ^ k) for k in range(3)]
+    params = {
+        "C_S_AXI_ACLK_FREQ_HZ": 50_000_000,
+        "C_BAUDRATE": 781_250,
+        "C_TX_FIFO_DEPTH": 64,
+        "C_RX_FIFO_DEPTH": 64,
+    }
+    exe = v.build(
+        "app_uart",
+        core="axi_uart_buffered",
+        host="host_axil",
+        c_sources=[D / "uart_buffered.c", D / "nav_record.c", C / "app_uart.c"],
+        parameters=params,
+    )
+    records = [
+        NavFields(
+            t=345600.0 + k / 75,
+            lat=0.7853981634 + 1e-7 * k,
+            lon=-1.2915436465 - 2e-7 * k,
+            h=12345.678 + 0.1 * k,
+            v_enu=(-12.345, 23.456 + k, -0.123),
+            rph=(0.01234, -0.02345, 3.14159),
+            status=0x00FF ^ k,
+        )
+        for k in range(3)
+    ]
     stdin = "".join(
         " ".join(float(x).hex() for x in (r.t, r.lat, r.lon, r.h, *r.v_enu, *r.rph))
-        + f" {r.status:x}\n" for r in records)
+        + f" {r.status:x}\n"
+        for r in records
+    )
     out, err = v.run(exe, stdin, "+bit_clocks=64")
     expected = [pack(r) for r in records]
     got_rx = [bytes.fromhex(line[3:]) for line in out.splitlines() if line.startswith("rx ")]
     assert got_rx == expected, "looped-back bytes differ from ncu.navrecord.pack"
-    line = bytes.fromhex(re.search(r"line:(.*)", err).group(1))
+    m = re.search(r"line:(.*)", err)
+    assert m, err
+    line = bytes.fromhex(m.group(1))
     assert line == b"".join(expected), "bytes on the TX line differ from the records"
     assert re.search(r" 0 SLVERR, 0 frame errors", err), err
     info = re.search(r"info ([0-9a-f]+) tx_depth (\d+) rx_depth (\d+)", out)
@@ -123,7 +153,7 @@ def test_uart_driver() -> None:
     assert out.count("tx_occ_after_write 59") == len(records)
     end = re.search(r"rx_occ (\d+) stat ([0-9a-f]+) line ([0-9a-f]+) rx_thr ([0-9a-f]+)", out)
     assert end and end.group(1) == "0" and int(end.group(4), 16) == 60
-    assert int(end.group(2), 16) & 0xE1 == 0            # no RX data, no sticky errors
+    assert int(end.group(2), 16) & 0xE1 == 0  # no RX data, no sticky errors
 
 
 def test_microblaze_port_compiles(tmp_path) -> None:
@@ -132,6 +162,15 @@ def test_microblaze_port_compiles(tmp_path) -> None:
     (sw/tests/c/fake_bsp): a compile check only, no MicroBlaze toolchain here."""
     import subprocess
 
-    subprocess.run(["gcc", *v.C_FLAGS, f"-I{C / 'fake_bsp'}", "-c",
-                    str(D / "port" / "ncu_port_microblaze.c"), "-o", str(tmp_path / "mb.o")],
-                   check=True)
+    subprocess.run(
+        [
+            "gcc",
+            *v.C_FLAGS,
+            f"-I{C / 'fake_bsp'}",
+            "-c",
+            str(D / "port" / "ncu_port_microblaze.c"),
+            "-o",
+            str(tmp_path / "mb.o"),
+        ],
+        check=True,
+    )

@@ -18,9 +18,11 @@ import pytest
 
 from ncu import hdlheader, manifest, pcore
 
-BUSES = {"matinv6x6": {"SFSL": "SLAVE", "MFSL": "MASTER"},
-         "dwt_db5_pipeline": {"SFSL": "SLAVE", "MFSL": "MASTER"},
-         "opb_uart_buffered": {"SOPB": "SLAVE"}}
+BUSES = {
+    "matinv6x6": {"SFSL": "SLAVE", "MFSL": "MASTER"},
+    "dwt_db5_pipeline": {"SFSL": "SLAVE", "MFSL": "MASTER"},
+    "opb_uart_buffered": {"SOPB": "SLAVE"},
+}
 
 
 def _top(core: str) -> hdlheader.ModuleHeader:
@@ -38,8 +40,9 @@ def test_mpd_ports(core: str) -> None:
     ports = [ln for ln in lines if ln.kind == "PORT"]
     assert [p.name for p in ports] == [p.name for p in top.ports], "PORT lines vs Verilog ports"
     for line, port in zip(ports, top.ports, strict=True):
-        assert line.attrs.get("DIR") == {"input": "I", "output": "O", "inout": "IO"}[
-            port.direction], f"{port.name}: DIR {line.attrs.get('DIR')} vs {port.direction}"
+        assert (
+            line.attrs.get("DIR") == {"input": "I", "output": "O", "inout": "IO"}[port.direction]
+        ), f"{port.name}: DIR {line.attrs.get('DIR')} vs {port.direction}"
         vec = f"[{port.msb}:{port.lsb}]" if port.msb is not None else None
         assert line.attrs.get("VEC") == vec, f"{port.name}: VEC {line.attrs.get('VEC')} vs {vec}"
 
@@ -51,7 +54,8 @@ def test_mpd_parameters(core: str) -> None:
     assert [p.name for p in params] == [p.name for p in top.parameters]
     for line, par in zip(params, top.parameters, strict=True):
         assert int(line.value, 0) == top.value(par.name), (
-            f"{par.name}: mpd {line.value}, Verilog default {par.default}")
+            f"{par.name}: mpd {line.value}, Verilog default {par.default}"
+        )
         dt = "INTEGER" if par.kind == "integer" else "STD_LOGIC_VECTOR"
         assert line.attrs.get("DT", "").upper() == dt, f"{par.name}: DT {line.attrs.get('DT')}"
 
@@ -71,7 +75,8 @@ def test_mpd_bus_interfaces(core: str) -> None:
 @pytest.mark.parametrize("core", pcore.CORES)
 def test_pao_and_sources(core: str) -> None:
     assert pcore.pao_path(core).read_text() == pcore.pao_text(core), (
-        "the .pao is stale: run `python -m ncu.pcore`")
+        "the .pao is stale: run `python -m ncu.pcore`"
+    )
     files = manifest.files(core, "default")
     vdir = pcore.pcore_dir(core) / "hdl" / "verilog"
     assert sorted(p.name for p in vdir.iterdir()) == sorted(p.name for p in files)
