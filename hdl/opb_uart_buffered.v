@@ -8,7 +8,8 @@
 // uart_baud_gen's exact 16x baud tick) are uart_regs, shared with the AXI4-Lite face
 // axi_uart_buffered.
 //
-// Register map (offsets from C_BASEADDR; every register is in bits [7:0] of the 32-bit
+// Register map (described once in hdl/uart/uart_regs.rdl, docs/uart_regs.md; offsets
+// from C_BASEADDR; every register is in bits [7:0] of the 32-bit
 // word as the XUartLite driver accesses it, i.e. byte lane OPB_BE[0] = DBus[7:0]):
 //   0x00 RX FIFO   R   data in bits [C_DATA_BITS-1:0]; a read pops the byte. A read of
 //                      the empty FIFO returns 0 and changes nothing (UART Lite returns
