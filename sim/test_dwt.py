@@ -44,7 +44,9 @@ from cocotb.triggers import ClockCycles, ReadOnly, RisingEdge
 from cocotb.utils import get_sim_time
 
 import harness
-from bfm.fsl import FslWord, KernelBench, Scoreboard, pauses
+from bfm.bench import pauses
+from bfm.fsl import FslWord, KernelBench
+from bfm.scoreboard import Scoreboard
 from ncu import wavelet as wv
 
 PERIOD_NS = 10

@@ -48,8 +48,8 @@ from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge
 from cocotb.utils import get_sim_time
 
 import harness
+from bfm.bench import pauses
 from bfm.bulk import DEPTH, BulkBench
-from bfm.fsl import pauses
 from ncu import fp32
 
 PERIOD_NS = 10

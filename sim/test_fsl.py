@@ -15,12 +15,13 @@ from collections import deque
 
 import cocotb
 import pytest
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge, with_timeout
+from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge
 from cocotb.utils import get_sim_time
 
 import harness
-from bfm.fsl import POR_CYCLES, FslSink, FslSource, Scoreboard, pauses
+from bfm.bench import Bench, pauses
+from bfm.fsl import POR_CYCLES, FslSink, FslSource
+from bfm.scoreboard import Scoreboard
 
 PERIOD_NS = 10
 
@@ -61,12 +62,11 @@ class FslV20Model:
         self.exists = len(self.words) > 0
 
 
-class TB:
+class TB(Bench):
     def __init__(self, dut) -> None:
-        self.dut = dut
+        super().__init__(dut, dut.FSL_Clk, PERIOD_NS * 1000, start_clock=False)
         self.depth = harness.param("C_FSL_DEPTH")
         assert len(dut.FSL_M_Data) == harness.param("C_FSL_DWIDTH", 32)
-        self.log = dut._log
         dut.SYS_Rst.value = 0
         dut.FSL_M_Clk.value = 0
         dut.FSL_S_Clk.value = 0
@@ -81,11 +81,7 @@ class TB:
         self.mismatches = 0
         # monitor first, so it sees cycle 0; the clock starts low (first edge at T/2)
         cocotb.start_soon(self._monitor())
-        Clock(dut.FSL_Clk, PERIOD_NS, unit="ns").start(start_high=False)
-
-    async def within(self, awaitable, cycles: int):
-        """Await with a bound, so a broken DUT fails the test instead of hanging it."""
-        return await with_timeout(awaitable, cycles * PERIOD_NS, "ns")
+        self.clock.start(start_high=False)
 
     def set_idle_generator(self, gen) -> None:
         self.source.set_pause_generator(gen)

@@ -37,8 +37,10 @@ from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge
 from cocotb.utils import get_sim_time
 
 import harness
+from bfm.bench import pauses
 from bfm.bulk import BulkBench
-from bfm.fsl import FslWord, KernelBench, Scoreboard, pauses
+from bfm.fsl import FslWord, KernelBench
+from bfm.scoreboard import Scoreboard
 from ncu import fp32
 from ncu.fp32 import special_values
 from ncu.linalg import from_words, gauss_jordan_inv_status, to_words

@@ -20,11 +20,9 @@ from __future__ import annotations
 
 import os
 import random
-from dataclasses import dataclass
 
 import cocotb
 import pytest
-from cocotb.clock import Clock
 from cocotb.triggers import (
     ClockCycles,
     Event,
@@ -32,14 +30,21 @@ from cocotb.triggers import (
     ReadOnly,
     RisingEdge,
     Timer,
-    with_timeout,
 )
-from cocotb.utils import get_sim_time
 from cocotbext.uart import UartSink, UartSource
 
 import harness
-from bfm.fsl import Scoreboard
+from bfm.bench import Bench
 from bfm.opb import OpbMaster, OpbMonitor
+from bfm.scoreboard import Scoreboard
+from bfm.uart import (
+    IrqMonitor,
+    LineDecoder,
+    LineDriver,
+    LineFormat,
+    now_ps,
+    until_ps,
+)
 
 # register offsets and bits (UART Lite map + extensions, see the RTL header)
 RX_FIFO, TX_FIFO, STAT, CTRL = 0x00, 0x04, 0x08, 0x0C
@@ -52,198 +57,9 @@ LN_BREAK, LN_TX_DROP, LN_TX_BUSY, LN_RX_BUSY, LN_RX_LINE = 0x01, 0x02, 0x04, 0x0
 CORE = "opb_uart_buffered"
 
 
-# ============================================================================ line models
-def parity_bit(value: int, data_bits: int, odd: bool) -> int:
-    """The parity bit that makes the count of ones in data + parity even (odd)."""
-    ones = bin(value & ((1 << data_bits) - 1)).count("1")
-    return (ones + int(odd)) & 1
-
-
-@dataclass(frozen=True)
-class LineFormat:
-    """Frame format: 1 start bit, `data_bits` LSB first, optional parity, 1 stop bit."""
-
-    data_bits: int = 8
-    parity: str | None = None        # None, "even" or "odd"
-
-    @property
-    def frame_bits(self) -> int:
-        return self.data_bits + (self.parity is not None) + 2
-
-    def levels(self, value: int, *, bad_parity: bool = False, stop: int = 1) -> list[int]:
-        bits = [0] + [(value >> i) & 1 for i in range(self.data_bits)]
-        if self.parity is not None:
-            bits.append(parity_bit(value, self.data_bits, self.parity == "odd") ^ bad_parity)
-        return bits + [stop]
-
-
-def _now_ps() -> int:
-    return int(get_sim_time(unit="ps"))
-
-
-async def _until_ps(t_ps: int) -> None:
-    delay = t_ps - _now_ps()
-    if delay > 0:
-        await Timer(delay, "ps")
-
-
-@dataclass(frozen=True)
-class Frame:
-    """A frame decoded from the line: data, parity / stop bit checks, start-bit edge."""
-
-    data: int
-    parity_ok: bool
-    stop_ok: bool
-    start_ps: int
-
-
-class LineDecoder:
-    """Decodes the DUT's TX line: waits for a falling edge, samples every bit in its
-    middle at its own bit time (`bit_ps`), checks parity and the stop bit. Frames go to
-    `frames` and to the callbacks. Knows nothing of the RTL."""
-
-    def __init__(self, signal, fmt: LineFormat, bit_ps: int) -> None:
-        self.signal, self.fmt, self.bit_ps = signal, fmt, bit_ps
-        self.frames: list[Frame] = []
-        self.callbacks: list = []
-        self.busy = False
-        self.starts: list[int] = []     # every falling edge that began a frame (ps)
-        self._started = Event()
-        self._task = cocotb.start_soon(self._run())
-
-    def clear(self) -> None:
-        self.frames.clear()
-
-    async def wait_start(self, since_ps: int) -> int:
-        """The time of the first start-bit edge at or after `since_ps` (waits for it)."""
-        while True:
-            later = [t for t in self.starts if t >= since_ps]
-            if later:
-                return later[0]
-            self._started.clear()
-            await self._started.wait()
-
-    async def _run(self) -> None:
-        f = self.fmt
-        while True:
-            await FallingEdge(self.signal)
-            t0 = _now_ps()
-            self.busy = True
-            self.starts.append(t0)
-            self._started.set()
-            samples = []
-            for k in range(f.frame_bits):
-                await _until_ps(t0 + k * self.bit_ps + self.bit_ps // 2)
-                samples.append(int(self.signal.value))
-            self.busy = False
-            if samples[0] != 0:
-                continue                # a glitch, not a start bit
-            data = sum(b << i for i, b in enumerate(samples[1:1 + f.data_bits]))
-            parity_ok = True
-            if f.parity is not None:
-                parity_ok = samples[1 + f.data_bits] == parity_bit(data, f.data_bits,
-                                                                    f.parity == "odd")
-            frame = Frame(data, parity_ok, samples[-1] == 1, t0)
-            self.frames.append(frame)
-            for fn in self.callbacks:
-                fn(frame)
-            if samples[-1] == 0 and not int(self.signal.value):
-                await RisingEdge(self.signal)
-
-
-class LineDriver:
-    """Drives the DUT's RX line from the frame definition, asynchronously to the clock:
-    frames at any bit time (baud error), wrong parity, stop bit 0, low pulses (glitches,
-    breaks). Times are absolute (no drift over a stream); `sent` keeps what was sent
-    with the time its stop bit began."""
-
-    def __init__(self, signal, fmt: LineFormat, bit_ps: int) -> None:
-        self.signal, self.fmt, self.bit_ps = signal, fmt, bit_ps
-        self.sent: list[tuple[int, int]] = []     # (value, stop-bit start in ps)
-        signal.value = 1
-
-    async def send(self, values, *, bit_ps: int | None = None, bad_parity: bool = False,
-                   stop: int = 1, gap_bits: float = 0.0) -> None:
-        """Frames back to back (plus `gap_bits` of idle after each)."""
-        bit = bit_ps or self.bit_ps
-        t = _now_ps()
-        for v in values:
-            levels = self.fmt.levels(v, bad_parity=bad_parity, stop=stop)
-            for i, level in enumerate(levels):
-                self.signal.value = level
-                if i == len(levels) - 1:
-                    self.sent.append((v, _now_ps()))
-                t += bit
-                await _until_ps(t)
-            self.signal.value = 1
-            t += int(gap_bits * bit)
-            await _until_ps(t)
-
-    async def send_spiked(self, value: int, bit: int, offset: float, width: float) -> None:
-        """One frame whose bit `bit` (0 = start) is inverted from `offset` to `offset +
-        width` of a bit time: a noise spike."""
-        levels = self.fmt.levels(value)
-        t = _now_ps()
-        for i, level in enumerate(levels):
-            self.signal.value = level
-            if i == bit:
-                await _until_ps(t + int(offset * self.bit_ps))
-                self.signal.value = 1 - level
-                await _until_ps(t + int((offset + width) * self.bit_ps))
-                self.signal.value = level
-            if i == len(levels) - 1:
-                self.sent.append((value, _now_ps()))
-            t += self.bit_ps
-            await _until_ps(t)
-        self.signal.value = 1
-
-    async def low(self, duration_ps: int) -> None:
-        """Hold the line at 0 for `duration_ps` (a glitch or a break), then 1."""
-        self.signal.value = 0
-        await Timer(duration_ps, "ps")
-        self.signal.value = 1
-
-    async def idle(self, bits: float) -> None:
-        self.signal.value = 1
-        await Timer(int(bits * self.bit_ps), "ps")
-
-
-class IrqMonitor:
-    """Records the rising edges of Interrupt and checks each pulse lasts one clock."""
-
-    def __init__(self, signal, period_ps: int, log) -> None:
-        self.signal, self.period_ps, self.log = signal, period_ps, log
-        self.pulses: list[int] = []
-        self.bad: list[str] = []
-        self.pulse = Event()
-        self._task = cocotb.start_soon(self._run())
-
-    def clear(self) -> None:
-        self.pulses.clear()
-
-    async def _run(self) -> None:
-        while True:
-            await RisingEdge(self.signal)
-            t0 = _now_ps()
-            self.pulses.append(t0)
-            self.pulse.set()
-            self.pulse.clear()
-            await FallingEdge(self.signal)
-            width = (_now_ps() - t0) / self.period_ps
-            if width != 1:
-                self.bad.append(f"Interrupt pulse at {t0} ps lasted {width:g} clocks")
-                self.log.error(self.bad[-1])
-
-    def assert_clean(self) -> None:
-        assert not self.bad, self.bad[0]
-        assert int(self.signal.value) == 0, "Interrupt stuck at 1"
-
-
 # ============================================================================ bench
-class TB:
+class TB(Bench):
     def __init__(self, dut) -> None:
-        self.dut = dut
-        self.log = dut._log
         p = harness.param
         self.base = p("C_BASEADDR")
         self.high = p("C_HIGHADDR")
@@ -259,7 +75,8 @@ class TB:
         assert len(dut.OPB_BE) == 4
         self.fmt = LineFormat(self.data_bits,
                               ("odd" if self.odd else "even") if self.use_parity else None)
-        self.period_ps = round(1e12 / self.clk_freq)
+        super().__init__(dut, dut.OPB_Clk, round(1e12 / self.clk_freq), start_clock=False,
+                         clock_impl="gpi")
         self.bit_ps = round(1e12 / self.baud)
         self.frame_ps = self.fmt.frame_bits * self.bit_ps
         self.frame_cycles = self.frame_ps / self.period_ps
@@ -272,13 +89,12 @@ class TB:
         self.line_out = LineDecoder(dut.TX, self.fmt, self.bit_ps)
         self.line_in = LineDriver(dut.RX, self.fmt, self.bit_ps)
         self.irq = IrqMonitor(dut.Interrupt, self.period_ps, self.log)
-        Clock(dut.OPB_Clk, self.period_ps, unit="ps", impl="gpi").start(start_high=False)
+        self.clock.start(start_high=False)
 
     # -------------------------------------------------------------- helpers
-    async def within(self, awaitable, frames: float):
+    async def within_frames(self, awaitable, frames: float):
         """Await with a bound of `frames` frame times (plus 2000 clocks)."""
-        limit = int(frames * self.frame_ps) + 2000 * self.period_ps
-        return await with_timeout(awaitable, limit, "ps")
+        return await self.within(awaitable, frames * self.frame_cycles + 2000)
 
     async def reset(self, arm: bool = True) -> None:
         """OPB_Rst for 3 clocks; with `arm`, then one idle frame time, after which the
@@ -327,14 +143,14 @@ class TB:
                 await Timer(self.bit_ps, "ps")
             while self.line_out.busy:
                 await Timer(self.bit_ps, "ps")
-        await self.within(_wait(), frames if frames is not None else n + 4)
+        await self.within_frames(_wait(), frames if frames is not None else n + 4)
 
     async def wait_rx_count(self, n: int, frames: float) -> None:
         """Until RX_OCC >= n, polling once per frame time."""
         async def _wait():
             while await self.rd(RX_OCC) < n:
                 await Timer(self.frame_ps // 2, "ps")
-        await self.within(_wait(), frames)
+        await self.within_frames(_wait(), frames)
 
     def cycles(self, ps: int) -> float:
         return ps / self.period_ps
@@ -480,8 +296,8 @@ async def tx_stream(dut) -> None:
                 i += room
             await Timer(rng.randint(1, 3) * tb.frame_ps, "ps")
 
-    await tb.within(writer(values), 2 * n + 10)
-    await tb.within(sb.wait_done(), n + 10)
+    await tb.within_frames(writer(values), 2 * n + 10)
+    await tb.within_frames(sb.wait_done(), n + 10)
     sb.assert_done()
     # back to back: fill the idle FIFO at once
     await tb.wait_frames_out(n)
@@ -520,7 +336,7 @@ async def rx_stream(dut) -> None:
                 got.extend(await tb.read_rx(k))
             await Timer(rng.randint(1, 6) * tb.frame_ps, "ps")
 
-    await tb.within(reader(), n + 20)
+    await tb.within_frames(reader(), n + 20)
     await sending
     assert got == values
     assert await tb.stat() == ST_TX_EMPTY
@@ -580,13 +396,13 @@ async def full_duplex(dut, baud_error: float) -> None:
             await Timer(rng.randint(1, 4) * tb.frame_ps, "ps")
 
     w = cocotb.start_soon(writer())
-    await tb.within(reader(), 2 * n + 20)
-    await tb.within(w, n)
+    await tb.within_frames(reader(), 2 * n + 20)
+    await tb.within_frames(w, n)
     if use_ext:
         async def _sink_done():
             while sink.count() < n:
                 await Timer(tb.frame_ps, "ps")
-        await tb.within(_sink_done(), n + 10)
+        await tb.within_frames(_sink_done(), n + 10)
         out = list(sink.read_nowait())
         assert source.empty()
     else:
@@ -595,7 +411,7 @@ async def full_duplex(dut, baud_error: float) -> None:
         async def _decoded():
             while len(decoder.frames) < n:
                 await Timer(tb.frame_ps, "ps")
-        await tb.within(_decoded(), n + 10)
+        await tb.within_frames(_decoded(), n + 10)
         assert all(f.stop_ok and f.parity_ok for f in decoder.frames)
         out = [f.data for f in decoder.frames]
     assert got == to_dut, "RX: bytes from the line model differ"
@@ -630,9 +446,9 @@ async def fifo_boundaries(dut) -> None:
         while (occ := await tb.rd(TX_OCC)) < d:
             await tb.write_burst(new(d - occ))
 
-    await tb.within(fill(), 4 + 4 * d / tb.frame_cycles)
+    await tb.within_frames(fill(), 4 + 4 * d / tb.frame_cycles)
     # right after a start bit nothing is taken for a whole frame: top up, then check
-    await tb.within(tb.line_out.wait_start(_now_ps()), 2)
+    await tb.within_frames(tb.line_out.wait_start(now_ps()), 2)
     assert await tb.rd(TX_OCC) == d - 1
     st = await tb.stat()
     assert not st & ST_TX_FULL and not st & ST_TX_EMPTY, f"STAT 0x{st:02x} at {d - 1} bytes"
@@ -663,7 +479,7 @@ async def fifo_boundaries(dut) -> None:
         return
     await tb.reset()
     values = [rng.getrandbits(tb.data_bits) for _ in range(d + 1)]
-    await tb.within(tb.line_in.send(values[:d - 1]), d + 2)
+    await tb.within_frames(tb.line_in.send(values[:d - 1]), d + 2)
     await tb.line_in.idle(1)
     assert await tb.rd(RX_OCC) == d - 1
     st = await tb.stat()
@@ -781,7 +597,7 @@ async def error_flags_not_lost(dut) -> None:
         seen += bool(await tb.stat() & ST_FRAME)
 
     sender = cocotb.start_soon(send_errors())
-    await tb.within(poll(), 3 * n + 4)
+    await tb.within_frames(poll(), 3 * n + 4)
     tb.log.info("%d framing errors, seen by %d STAT reads", n, seen)
     assert seen == n, f"{n} framing errors, {seen} seen"
     assert await tb.rd(RX_OCC) == 0
@@ -927,7 +743,7 @@ async def interrupts(dut) -> None:
 
     latcher = cocotb.start_soon(latch())
     sender = cocotb.start_soon(tb.line_in.send(values, gap_bits=0))
-    await tb.within(handler(), n + 10)
+    await tb.within_frames(handler(), n + 10)
     await sender
     latcher.cancel()
     assert got == values
@@ -945,9 +761,9 @@ async def reset_during_frame(dut) -> None:
     tb = TB(dut)
     await tb.reset()
     m = tb.data_mask
-    t0 = _now_ps()
+    t0 = now_ps()
     await tb.write_burst([0x00, 0x12, 0x34])
-    await _until_ps(await tb.within(tb.line_out.wait_start(t0), 2))
+    await until_ps(await tb.within_frames(tb.line_out.wait_start(t0), 2))
     await Timer(int(3.5 * tb.bit_ps), "ps")
     assert int(dut.TX.value) == 0, "the first frame's data bits are 0"
     await FallingEdge(dut.OPB_Clk)
@@ -958,7 +774,7 @@ async def reset_during_frame(dut) -> None:
     await ClockCycles(dut.OPB_Clk, 2)
     await FallingEdge(dut.OPB_Clk)
     dut.OPB_Rst.value = 0
-    t_reset = _now_ps()
+    t_reset = now_ps()
     assert await tb.rd(TX_OCC) == 0 and await tb.stat() == ST_TX_EMPTY
     await Timer(3 * tb.frame_ps, "ps")
     assert not [f for f in tb.line_out.frames if f.start_ps > t_reset], "bytes after reset"
@@ -1048,7 +864,7 @@ async def xuartlite_driver(dut) -> None:
     async def send_all():
         return sum([await xuartlite_send_byte(tb, c) for c in msg])
 
-    polls = await tb.within(send_all(), n + 10)
+    polls = await tb.within_frames(send_all(), n + 10)
     await tb.wait_frames_out(n)
     assert bytes(f.data for f in tb.line_out.frames) == bytes(c & mask for c in msg)
     blocked = polls - n
@@ -1062,7 +878,7 @@ async def xuartlite_driver(dut) -> None:
     async def recv_all():
         return [await xuartlite_recv_byte(tb) for _ in values]
 
-    got = await tb.within(recv_all(), len(values) + 10)
+    got = await tb.within_frames(recv_all(), len(values) + 10)
     await sending
     assert got == values
     tb.finish()
@@ -1084,15 +900,15 @@ async def nav_record_stall(dut) -> None:
     epochs = 2
     stalls = []
     for _ in range(epochs):
-        t0 = _now_ps()
+        t0 = now_ps()
         payload = [rng.getrandbits(8) for _ in range(record)]
         async def send_record(payload=payload) -> int:
             return sum([await xuartlite_send_byte(tb, c, cpu_cycles=6) - 1 for c in payload])
 
-        polls = await tb.within(send_record(), record + 4)
-        busy_ps = _now_ps() - t0
+        polls = await tb.within_frames(send_record(), record + 4)
+        busy_ps = now_ps() - t0
         stalls.append((polls, busy_ps))
-        await _until_ps(t0 + epoch_ps)
+        await until_ps(t0 + epoch_ps)
     await tb.wait_frames_out(epochs * record, 4 * epoch_ps / tb.frame_ps)
     assert all(f.stop_ok for f in tb.line_out.frames)
     stall_frames = max(busy for _, busy in stalls) / tb.frame_ps
@@ -1139,13 +955,13 @@ async def latency_figures(dut) -> None:
         return tb.cycles(int(ts[-1].ack_ns * 1000) - int(ts[0].start_ns * 1000)) + 1
 
     k = len(tb.opb.completed)
-    await tb.within(xuartlite_send_byte(tb, 0x55), 1)
+    await tb.within_frames(xuartlite_send_byte(tb, 0x55), 1)
     send_span = span(tb.opb.completed[k:])
     await tb.wait_frames_out(1)
     await tb.line_in.send([0x66])
     await tb.line_in.idle(1)
     k = len(tb.opb.completed)
-    assert await tb.within(xuartlite_recv_byte(tb), 1) == 0x66
+    assert await tb.within_frames(xuartlite_recv_byte(tb), 1) == 0x66
     recv_span = span(tb.opb.completed[k:])
     tb.log.info("SendByte %g bus cycles, RecvByte %g", send_span, recv_span)
     assert send_span == 4 and recv_span == 4
@@ -1163,7 +979,7 @@ async def latency_figures(dut) -> None:
         await Timer(rng.randint(1, 500) * tb.period_ps, "ps")
         t = tb.opb.submit(tb.base + TX_FIFO, rnw=False, data=rng.getrandbits(8))
         await t.done.wait()
-        start = await tb.within(tb.line_out.wait_start(int(t.start_ns * 1000)), 2)
+        start = await tb.within_frames(tb.line_out.wait_start(int(t.start_ns * 1000)), 2)
         # from the edge that stores the byte (the start of the acknowledge clock)
         delays.append(tb.cycles(start - int(t.ack_ns * 1000) + tb.period_ps // 2))
         await tb.wait_frames_out(len(tb.line_out.frames))
@@ -1207,7 +1023,7 @@ async def latency_figures(dut) -> None:
                 i += k
             await Timer(chunk // 2 * tb.frame_ps, "ps")
 
-    await tb.within(writer(), n + 10)
+    await tb.within_frames(writer(), n + 10)
     await tb.wait_frames_out(n)
     frames = tb.line_out.frames
     assert [f.data for f in frames] == values and all(f.stop_ok for f in frames)

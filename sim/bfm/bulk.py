@@ -18,8 +18,9 @@ from pathlib import Path
 
 import cocotb
 import numpy as np
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge, Timer, with_timeout
+from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge, Timer
+
+from bfm.bench import Bench
 
 #: C_DEPTH of tb_bulk: vectors per load
 DEPTH = 65536
@@ -33,28 +34,21 @@ def read_memh(path: str | Path) -> list[int]:
             if line.strip() and not line.lstrip().startswith(("//", "@"))]
 
 
-class BulkBench:
+class BulkBench(Bench):
     """Clock, reset and bulk runs of a tb_bulk wrapper. `latency`: clocks from an
     operation's acceptance to its result (every result is checked against it);
     `rate`: clocks per operation at full rate (bounds a run's duration)."""
 
     def __init__(self, dut, latency: int, rate: int = 1, period_ns: float = 10) -> None:
-        self.dut = dut
-        self.log = dut._log
+        super().__init__(dut, dut.clk, round(period_ns * 1000), start_clock=False)
         self.latency = latency
         self.rate = rate
-        self.period_ns = period_ns
         dut.rst.value = 0
         dut.ext_valid.value = 0
         dut.go.value = 0
         dut.count.value = 0
-        self.clock = Clock(dut.clk, period_ns, unit="ns")
         self.clock.start(start_high=False)
         self.free_clock = cocotb.SIM_NAME.lower().startswith("icarus")
-
-    async def within(self, awaitable, cycles: int):
-        """Await with a bound, so a broken DUT fails the test instead of hanging it."""
-        return await with_timeout(awaitable, cycles * self.period_ns, "ns")
 
     async def reset(self, cycles: int = 2) -> None:
         await FallingEdge(self.dut.clk)

@@ -20,19 +20,16 @@ Typical kernel bench (the kernel between two `fsl_if` links in a sim/tb wrapper)
 
 from __future__ import annotations
 
-import itertools
-import random
 from collections import deque
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 import cocotb
-from cocotb.clock import Clock
 from cocotb.queue import Queue
-from cocotb.triggers import ClockCycles, Event, FallingEdge, RisingEdge, with_timeout
+from cocotb.triggers import ClockCycles, Event, FallingEdge, RisingEdge
 from cocotb.utils import get_sim_time
 
-PauseGen = Iterator[int] | None
+from bfm.bench import Bench, PauseGen, pauses  # noqa: F401  (pauses: re-exported)
 
 #: fsl_if holds FSL_Rst this many clocks after configuration (fsl_v20's SRL16)
 POR_CYCLES = 16
@@ -61,33 +58,6 @@ def as_word(item: FslWord | tuple[int, int] | int) -> FslWord:
     if isinstance(item, tuple):
         return FslWord(int(item[0]), int(item[1]))
     return FslWord(int(item), 0)
-
-
-# ------------------------------------------------------------------------ pause patterns
-def _random_pauses(seed: int, p: float) -> Iterator[int]:
-    rng = random.Random(seed)
-    while True:
-        yield int(rng.random() < p)
-
-
-def _bursty_pauses(seed: int) -> Iterator[int]:
-    """Runs of activity and stalls of random length (1..20 cycles each)."""
-    rng = random.Random(seed)
-    while True:
-        yield from [0] * rng.randint(1, 20)
-        yield from [1] * rng.randint(1, 20)
-
-
-#: Named pause-generator factories: `pauses[name](seed)` -> a fresh generator (or None).
-#: 1 means "pause this cycle" (source: no write; sink: no read).
-pauses: dict[str, Callable[..., PauseGen]] = {
-    "none": lambda seed=0: None,
-    "every4": lambda seed=0: itertools.cycle([0, 0, 0, 1]),
-    "half": lambda seed=0: itertools.cycle([0, 1]),
-    "random30": lambda seed=0: _random_pauses(seed, 0.3),
-    "random70": lambda seed=0: _random_pauses(seed, 0.7),
-    "bursty": lambda seed=0: _bursty_pauses(seed),
-}
 
 
 def _flag(signal, unknown: int) -> int:
@@ -289,67 +259,8 @@ class FslSink:
                     fn(word)
 
 
-# ------------------------------------------------------------------------ scoreboard
-class Scoreboard:
-    """In-order scoreboard. `expect()` the model's items, `check()` the DUT's (e.g. as a
-    sink callback). Counts checks and mismatches; reports the first `max_report`
-    mismatches; `assert_done()` fails on any mismatch, on expected items that never
-    came, and when nothing was checked."""
-
-    def __init__(self, name: str, log, *, compare: Callable[[object, object], bool] | None = None,
-                 fmt: Callable[[object], str] = repr, max_report: int = 20) -> None:
-        self.name, self.log = name, log
-        self.compare = compare or (lambda exp, act: exp == act)
-        self.fmt = fmt
-        self.max_report = max_report
-        self.expected: deque = deque()
-        self.checked = 0
-        self.errors = 0
-        self.unexpected = 0
-        self._done = Event()
-        self._done.set()
-
-    def expect(self, item) -> None:
-        self.expected.append(item)
-        self._done.clear()
-
-    def expect_many(self, items: Iterable) -> None:
-        for item in items:
-            self.expect(item)
-
-    def check(self, actual) -> None:
-        if isinstance(actual, FslWord) and self.expected and isinstance(self.expected[0], tuple):
-            actual = actual.key()
-        if not self.expected:
-            self.unexpected += 1
-            self.errors += 1
-            if self.errors <= self.max_report:
-                self.log.error("%s: unexpected item %s", self.name, self.fmt(actual))
-            return
-        exp = self.expected.popleft()
-        self.checked += 1
-        if not self.compare(exp, actual):
-            self.errors += 1
-            if self.errors <= self.max_report:
-                self.log.error("%s: item %d: expected %s, got %s", self.name, self.checked - 1,
-                               self.fmt(exp), self.fmt(actual))
-        if not self.expected:
-            self._done.set()
-
-    async def wait_done(self) -> None:
-        """Wait until every expected item has been checked."""
-        await self._done.wait()
-
-    def assert_done(self) -> None:
-        self.log.info("%s: %d checked, %d mismatches, %d pending", self.name, self.checked,
-                      self.errors, len(self.expected))
-        assert self.errors == 0, f"{self.name}: {self.errors} mismatches in {self.checked} checks"
-        assert not self.expected, f"{self.name}: {len(self.expected)} expected items never came"
-        assert self.checked > 0, f"{self.name}: nothing was checked"
-
-
 # ------------------------------------------------------------------------ kernel bench
-class KernelBench:
+class KernelBench(Bench):
     """The common part of a bench for an FSL kernel in a sim/tb wrapper, i.e. the kernel
     between an input and an output `fsl_if`, with testbench ports `clk, rst, in_data,
     in_control, in_write, in_full, out_data, out_control, out_read, out_exists` and the
@@ -358,17 +269,11 @@ class KernelBench:
     kernel's model and checks."""
 
     def __init__(self, dut, period_ns: float = 10) -> None:
-        self.dut = dut
-        self.period_ns = period_ns
-        self.log = dut._log
+        super().__init__(dut, dut.clk, round(period_ns * 1000), start_clock=False)
         dut.rst.value = 0
         self.source = FslSource.from_prefix(dut, "in_", dut.clk)
         self.sink = FslSink.from_prefix(dut, "out_", dut.clk)
-        Clock(dut.clk, period_ns, unit="ns").start(start_high=False)
-
-    async def within(self, awaitable, cycles: int):
-        """Await with a bound, so a broken DUT fails the test instead of hanging it."""
-        return await with_timeout(awaitable, cycles * self.period_ns, "ns")
+        self.clock.start(start_high=False)
 
     def set_idle_generator(self, gen: PauseGen) -> None:
         self.source.set_pause_generator(gen)
