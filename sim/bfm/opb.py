@@ -1,6 +1,6 @@
 """OPB v2.0 (Xilinx flavour) bus models for cocotb 2.x: a master that performs single
 read / write transfers of a 32-bit word with byte enables, and a protocol monitor that
-checks a slave on every transfer (DESIGN.md section 3.2).
+checks a slave on every transfer (docs/design.md §3.2).
 
 cocotb-bus 0.3.0's `OPBMaster` is not used: on cocotb 2.1 it writes `select` during the
 ReadOnly phase and its `read()` returns the master's own write bus. This master is

@@ -1,7 +1,7 @@
 """Attitude: direction cosine matrix, quaternion and Euler angles (thesis eqs. 2.6–2.12)
 and the quaternion attitude update (eq. 2.20).
 
-Frames (DESIGN.md §5): body b = (x right, y forward, z up), navigation l = ENU. The
+Frames (docs/design.md §5): body b = (x right, y forward, z up), navigation l = ENU. The
 attitude is C_b^l, which maps body vectors into ENU. Euler angles: pitch theta (about
 the body x axis, nose up positive), roll phi (about the body y axis, right side down
 positive) and azimuth psi (heading of the body y axis, clockwise from north), with

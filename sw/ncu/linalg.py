@@ -1,5 +1,5 @@
 """Linear algebra of the Kalman update: the Gauss-Jordan inverse of the innovation
-covariance, bit-true model of the `matinv6x6` core (hdl/matinv6x6.v, DESIGN.md §4.1).
+covariance, bit-true model of the `matinv6x6` core (hdl/matinv6x6.v, docs/design.md §4.1).
 
 The gain K = P⁻Hᵀ(H P⁻ Hᵀ + R)⁻¹ (thesis eq. 2.41) needs the inverse of the 6x6
 innovation covariance S = H P⁻ Hᵀ + R. The thesis inverted it with Numerical Recipes'
@@ -14,7 +14,7 @@ Algorithm (in place, one step per column c = 0..n-1, every operation rounded onc
     dum_r     = m[r][c]             for r != c       (before the update)
     m[r][j]   = m'[r][j] − m[c][j] · dum_r           (m'[r][c] = 0: product, then subtract)
 
-With `pivot=True` (scaled partial pivoting, DESIGN.md §4.1): before the first step each
+With `pivot=True` (scaled partial pivoting, docs/design.md §4.1): before the first step each
 input row gets s_r = max_j |A[r][j]| and q_r = 1/s_r (binary32 division); q_r travels
 with its row. At column c the pivot row is the p >= c that maximises the binary32
 product |m[p][c]|·q_p, ties to the lowest row; rows p and c (and q_p, q_c) swap, and the
@@ -27,7 +27,7 @@ ranks below +0 (it comes from 0·Inf or a NaN entry: never a useful pivot), so s
 row is chosen only when every candidate's score is NaN. NaN results are the canonical
 quiet NaN 0x7FC00000, as the binary32 cores produce.
 
-Status word (DESIGN.md §4.1): bit 0 singular (a pivot is ±0), bit 1 invalid (a NaN in
+Status word (docs/design.md §4.1): bit 0 singular (a pivot is ±0), bit 1 invalid (a NaN in
 the input or produced by an operation), bit 2 overflow (an operation on finite operands
 rounded to ±Inf: the IEEE overflow exception; 1/0 is a zero pivot, reported as bit 0),
 bits 15:8 the count of discarded partial frames (always 0 here: the model sees whole
@@ -152,7 +152,7 @@ def gauss_jordan_inv(a, *, pivot: bool = False, dtype=np.float32) -> np.ndarray:
 
 
 def gauss_jordan_inv_status(a, *, pivot: bool = False) -> tuple[np.ndarray, int]:
-    """float32 6x6 inverse and the status word matinv6x6 sends (bits as DESIGN.md §4.1,
+    """float32 6x6 inverse and the status word matinv6x6 sends (bits as docs/design.md §4.1,
     discarded-frame count 0)."""
     m = np.array(a, dtype=np.float32)
     if m.shape != (6, 6):

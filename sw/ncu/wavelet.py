@@ -1,5 +1,5 @@
 """Wavelet de-noising of IMU channels (thesis §2.11, §3.4.5): the float64 reference and the
-bit-true fixed-point model of `hdl/dwt_db5_pipeline.v` (DESIGN.md §4.2).
+bit-true fixed-point model of `hdl/dwt_db5_pipeline.v` (docs/design.md §4.2).
 
 A window of N samples is decomposed to J levels with the Daubechies-5 filter bank
 (thesis eq. 2.48-2.51, PyWavelets' `db5`, half-sample symmetric extension = pywt mode
@@ -59,7 +59,7 @@ import pywt
 
 WAVELET = "db5"
 FILTER_LEN = 10
-#: mode names of the float / fixed functions and their header codes (DESIGN.md §4.2)
+#: mode names of the float / fixed functions and their header codes (docs/design.md §4.2)
 MODES = {"soft": 0, "hard": 1, "none": 2, "coefficients": 3}
 STATUS_SATURATION = 1 << 16
 STATUS_BAD_HEADER = 1 << 17
@@ -118,7 +118,7 @@ def thresholds_reference(coeffs: list[np.ndarray], n: int) -> list[float]:
 
 def denoise_reference(x, levels: int, mode: str = "soft") -> np.ndarray:
     """float64 de-noise of one window: pywt.wavedec(x, 'db5', mode='symmetric',
-    level=levels), threshold cD_j (thesis eq. 2.54-2.55, DESIGN.md §4.2), waverec, [:N].
+    level=levels), threshold cD_j (thesis eq. 2.54-2.55, docs/design.md §4.2), waverec, [:N].
     mode: 'soft' | 'hard' | 'none' (decompose + reconstruct)."""
     if mode not in ("soft", "hard", "none"):
         raise ValueError(f"mode {mode!r}: use 'soft', 'hard' or 'none'")

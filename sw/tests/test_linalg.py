@@ -49,7 +49,7 @@ def _bits(x: np.float32) -> int:
 
 def nr_gaussj(a: np.ndarray, pivot: bool) -> np.ndarray:
     """Scalar NR gaussj in binary32, one np.float32 operation at a time (the reference
-    for the operation order); pivot search as DESIGN.md §4.1 (NaN scores lowest)."""
+    for the operation order); pivot search as docs/design.md §4.1 (NaN scores lowest)."""
     one, zero = np.float32(1), np.float32(0)
     n = a.shape[0]
     m = [[np.float32(v) for v in row] for row in np.asarray(a, np.float32)]

@@ -1,6 +1,6 @@
 """The navigation run: GNSS thinning and outage schedules, causality of the outages,
 GNSS integrity against injected faults, and the goals end to end through `ncu nav` on
-the simulated kingston drive and the recorded drive_0708 (DESIGN.md §5 summary keys)."""
+the simulated kingston drive and the recorded drive_0708 (docs/design.md §5 summary keys)."""
 
 import json
 import math
