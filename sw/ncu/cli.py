@@ -11,8 +11,8 @@ import sys
 from ncu import __version__
 
 COMMAND_MODULES = [
-    "ncu.studies.cli",      # latency, area, report
-    "ncu.navcli",           # nav, nav-check
+    "ncu.studies.cli",  # latency, area, report
+    "ncu.navcli",  # nav, nav-check
 ]
 
 
@@ -22,8 +22,10 @@ class UserError(Exception):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
-        prog="ncu", description="NCU GPS/INS navigation computer: navigation runs and "
-        "latency/area studies of the hardware kernels")
+        prog="ncu",
+        description="NCU GPS/INS navigation computer: navigation runs and "
+        "latency/area studies of the hardware kernels",
+    )
     parser.add_argument("--version", action="version", version=f"ncu {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     for name in COMMAND_MODULES:

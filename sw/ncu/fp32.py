@@ -14,7 +14,9 @@ from __future__ import annotations
 from fractions import Fraction
 
 import numpy as np
+import numpy.typing as npt
 import softfloatpy as sf
+from numpy.typing import NDArray
 
 QNAN = 0x7FC00000
 SIGN = 0x80000000
@@ -37,29 +39,35 @@ OPS = ("add", "sub", "mul", "div")
 
 #: The special operands of the directed cross product, both signs of each.
 SPECIAL_MAGNITUDES = {
-    "0": 0x00000000, "min_sub": MIN_SUBNORMAL, "max_sub": MAX_SUBNORMAL,
-    "min_norm": MIN_NORMAL, "1": ONE, "max": MAX_FINITE, "inf": INF,
-    "qnan": QNAN, "snan": SNAN,
+    "0": 0x00000000,
+    "min_sub": MIN_SUBNORMAL,
+    "max_sub": MAX_SUBNORMAL,
+    "min_norm": MIN_NORMAL,
+    "1": ONE,
+    "max": MAX_FINITE,
+    "inf": INF,
+    "qnan": QNAN,
+    "snan": SNAN,
 }
 
 
-def special_values() -> np.ndarray:
+def special_values() -> NDArray[np.uint32]:
     """The 18 special bit patterns (+ and - of each magnitude) as uint32."""
     mags = np.array(list(SPECIAL_MAGNITUDES.values()), dtype=np.uint32)
     return np.concatenate([mags, mags | np.uint32(SIGN)])
 
 
-def as_float(bits: np.ndarray) -> np.ndarray:
+def as_float(bits: npt.ArrayLike) -> NDArray[np.float32]:
     """uint32 words viewed as float32 (no conversion, NaN payloads kept)."""
     return np.asarray(bits, dtype=np.uint32).view(np.float32)
 
 
-def as_bits(x: np.ndarray) -> np.ndarray:
+def as_bits(x: npt.ArrayLike) -> NDArray[np.uint32]:
     """float32 values viewed as uint32 words."""
     return np.asarray(x, dtype=np.float32).view(np.uint32)
 
 
-def is_nan(bits: np.ndarray) -> np.ndarray:
+def is_nan(bits: npt.ArrayLike) -> NDArray[np.bool_]:
     b = np.asarray(bits, dtype=np.uint32)
     return ((b & np.uint32(INF)) == np.uint32(INF)) & ((b & np.uint32(0x007FFFFF)) != 0)
 
@@ -69,7 +77,7 @@ def flag_text(flags: int) -> str:
 
 
 # ------------------------------------------------------------------------ golden model
-def numpy_op(op: str, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+def numpy_op(op: str, a: npt.ArrayLike, b: npt.ArrayLike) -> NDArray[np.uint32]:
     """The golden model: `a op b` in NumPy float32 on bit patterns, uint32 result."""
     fa, fb = as_float(a), as_float(b)
     with np.errstate(all="ignore"):
@@ -89,7 +97,9 @@ def numpy_op(op: str, a: np.ndarray, b: np.ndarray) -> np.ndarray:
 _SF_OPS = {"add": sf.f32_add, "sub": sf.f32_sub, "mul": sf.f32_mul, "div": sf.f32_div}
 
 
-def softfloat_op(op: str, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def softfloat_op(
+    op: str, a: npt.ArrayLike, b: npt.ArrayLike
+) -> tuple[NDArray[np.uint32], NDArray[np.uint8]]:
     """Berkeley SoftFloat: (result bits, exception flags) per vector, round to nearest
     even, tininess detected after rounding."""
     fn = _SF_OPS[op]
@@ -103,9 +113,9 @@ def softfloat_op(op: str, a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.
     flags = np.zeros(n, dtype=np.uint8)
     for i in range(n):
         sf.set_exception_flags(0)
-        r = fn(from_bytes(a_b[4 * i:4 * i + 4]), from_bytes(b_b[4 * i:4 * i + 4]))
+        r = fn(from_bytes(a_b[4 * i : 4 * i + 4]), from_bytes(b_b[4 * i : 4 * i + 4]))
         flags[i] = int(sf.get_exception_flags())
-        out[4 * i:4 * i + 4] = r.to_bytes()
+        out[4 * i : 4 * i + 4] = r.to_bytes()
     return np.frombuffer(bytes(out), dtype=">u4").astype(np.uint32), flags
 
 

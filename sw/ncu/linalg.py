@@ -36,7 +36,12 @@ matrices).
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import SupportsInt
+
 import numpy as np
+import numpy.typing as npt
+from numpy.typing import NDArray
 
 STATUS_SINGULAR = 1 << 0
 STATUS_INVALID = 1 << 1
@@ -70,12 +75,14 @@ class _Flags:
         return result
 
     def word(self) -> int:
-        return ((STATUS_SINGULAR if self.singular else 0)
-                | (STATUS_INVALID if self.invalid else 0)
-                | (STATUS_OVERFLOW if self.overflow else 0))
+        return (
+            (STATUS_SINGULAR if self.singular else 0)
+            | (STATUS_INVALID if self.invalid else 0)
+            | (STATUS_OVERFLOW if self.overflow else 0)
+        )
 
 
-def _uint(dtype: np.dtype) -> type:
+def _uint(dtype: np.dtype) -> type[np.unsignedinteger]:
     return np.uint32 if np.dtype(dtype).itemsize == 4 else np.uint64
 
 
@@ -106,11 +113,11 @@ def _invert(a: np.ndarray, pivot: bool, flags: _Flags) -> np.ndarray:
         # s_r = max_j |A[r][j]| (an exact selection), q_r = 1/s_r
         s = np.abs(m)[np.arange(n), np.argmax(_magnitude_key(m), axis=1)]
         q = _reciprocal(s, flags)
-    colmap = np.arange(n)      # column j of the result = column colmap[j] of m
+    colmap = np.arange(n)  # column j of the result = column colmap[j] of m
     for c in range(n):
         if pivot:
             score = flags.op(np.abs(m[c:, c]) * q[c:], m[c:, c], q[c:])
-            p = c + int(np.argmax(_score_key(score)))       # first maximum: lowest row
+            p = c + int(np.argmax(_score_key(score)))  # first maximum: lowest row
             if p != c:
                 m[[c, p]] = m[[p, c]]
                 q[[c, p]] = q[[p, c]]
@@ -133,7 +140,9 @@ def _invert(a: np.ndarray, pivot: bool, flags: _Flags) -> np.ndarray:
     return m[:, colmap]
 
 
-def gauss_jordan_inv(a, *, pivot: bool = False, dtype=np.float32) -> np.ndarray:
+def gauss_jordan_inv(
+    a: npt.ArrayLike, *, pivot: bool = False, dtype: npt.DTypeLike = np.float32
+) -> np.ndarray:
     """Inverse of a square matrix by Gauss-Jordan elimination, the operation order of
     matinv6x6 (bit-true with the RTL for 6x6 and dtype float32; dtype float64 runs the
     same algorithm in double precision for the float64 navigator).
@@ -151,7 +160,9 @@ def gauss_jordan_inv(a, *, pivot: bool = False, dtype=np.float32) -> np.ndarray:
         return _invert(m, pivot, _Flags())
 
 
-def gauss_jordan_inv_status(a, *, pivot: bool = False) -> tuple[np.ndarray, int]:
+def gauss_jordan_inv_status(
+    a: npt.ArrayLike, *, pivot: bool = False
+) -> tuple[NDArray[np.float32], int]:
     """float32 6x6 inverse and the status word matinv6x6 sends (bits as docs/design.md §4.1,
     discarded-frame count 0)."""
     m = np.array(a, dtype=np.float32)
@@ -163,7 +174,7 @@ def gauss_jordan_inv_status(a, *, pivot: bool = False) -> tuple[np.ndarray, int]
     return inv, flags.word()
 
 
-def to_words(x: np.ndarray) -> list[int]:
+def to_words(x: npt.ArrayLike) -> list[int]:
     """float32 array -> its binary32 bit patterns, row-major (NaNs canonical)."""
     f = np.asarray(x, dtype=np.float32).ravel()
     bits = f.view(np.uint32).copy()
@@ -171,6 +182,6 @@ def to_words(x: np.ndarray) -> list[int]:
     return [int(b) for b in bits]
 
 
-def from_words(words) -> np.ndarray:
+def from_words(words: Iterable[SupportsInt]) -> NDArray[np.float32]:
     """binary32 bit patterns -> float32 array (flat)."""
     return np.array([int(w) & 0xFFFFFFFF for w in words], dtype=np.uint32).view(np.float32)

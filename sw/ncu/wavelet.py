@@ -52,10 +52,17 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
-import pywt
+import numpy.typing as npt
+import pywt  # type: ignore[import-untyped]  # PyWavelets ships no type information
+from numpy.typing import NDArray
+
+#: integer sample words of one frame: a list or an integer array
+Samples = Sequence[int] | NDArray[np.integer[Any]]
 
 WAVELET = "db5"
 FILTER_LEN = 10
@@ -65,12 +72,12 @@ STATUS_SATURATION = 1 << 16
 STATUS_BAD_HEADER = 1 << 17
 STATUS_TRUNCATED = 1 << 18
 
-FILTER_FRAC = 17       # fraction bits of the quantized filter taps (18-bit signed)
-WORD_FRAC = 6          # F: fraction bits of the internal words
-GROWTH_BITS = 5        # integer bits above the sample width (32x full scale)
-MEDIAN_FRAC = 2        # fraction bits kept of |cD| for the median
-K_FRAC = 14            # fraction bits of the threshold factors K_j
-MAX_LEVELS = 5         # the deepest decomposition the word lengths are proven for
+FILTER_FRAC = 17  # fraction bits of the quantized filter taps (18-bit signed)
+WORD_FRAC = 6  # F: fraction bits of the internal words
+GROWTH_BITS = 5  # integer bits above the sample width (32x full scale)
+MEDIAN_FRAC = 2  # fraction bits kept of |cD| for the median
+K_FRAC = 14  # fraction bits of the threshold factors K_j
+MAX_LEVELS = 5  # the deepest decomposition the word lengths are proven for
 
 
 # ============================================================================ float64
@@ -87,7 +94,7 @@ def level_lengths(n: int, levels: int) -> list[int]:
 def threshold_factor(n: int, j: int) -> float:
     """sqrt(2 ln(N/2^j)) / 0.6745, the factor from median(|cD_j|) to T_j (eq. 2.54-2.55);
     0 where N <= 2^j."""
-    ratio = n / 2.0 ** j
+    ratio = n / 2.0**j
     return math.sqrt(2.0 * math.log(ratio)) / 0.6745 if ratio > 1.0 else 0.0
 
 
@@ -101,22 +108,25 @@ def _threshold(d: np.ndarray, t: float, mode: str) -> np.ndarray:
     raise ValueError(f"mode {mode!r}: use 'soft', 'hard' or 'none'")
 
 
-def coefficients_reference(x, levels: int) -> list[np.ndarray]:
+def coefficients_reference(x: npt.ArrayLike, levels: int) -> list[NDArray[np.float64]]:
     """pywt.wavedec(x, 'db5', mode='symmetric', level=levels): [cA_J, cD_J, ..., cD_1]."""
-    with warnings.catch_warnings():   # short windows: "all coefficients have boundary effects"
+    with warnings.catch_warnings():  # short windows: "all coefficients have boundary effects"
         warnings.simplefilter("ignore", UserWarning)
-        return pywt.wavedec(np.asarray(x, dtype=np.float64), WAVELET, mode="symmetric",
-                            level=levels)
+        return pywt.wavedec(
+            np.asarray(x, dtype=np.float64), WAVELET, mode="symmetric", level=levels
+        )
 
 
 def thresholds_reference(coeffs: list[np.ndarray], n: int) -> list[float]:
     """[T_J, ..., T_1] for the detail arrays of `coeffs` (wavedec order), window length n."""
     levels = len(coeffs) - 1
-    return [float(np.median(np.abs(d))) * threshold_factor(n, levels - i)
-            for i, d in enumerate(coeffs[1:])]
+    return [
+        float(np.median(np.abs(d))) * threshold_factor(n, levels - i)
+        for i, d in enumerate(coeffs[1:])
+    ]
 
 
-def denoise_reference(x, levels: int, mode: str = "soft") -> np.ndarray:
+def denoise_reference(x: npt.ArrayLike, levels: int, mode: str = "soft") -> NDArray[np.float64]:
     """float64 de-noise of one window: pywt.wavedec(x, 'db5', mode='symmetric',
     level=levels), threshold cD_j (thesis eq. 2.54-2.55, docs/design.md §4.2), waverec, [:N].
     mode: 'soft' | 'hard' | 'none' (decompose + reconstruct)."""
@@ -127,8 +137,7 @@ def denoise_reference(x, levels: int, mode: str = "soft") -> np.ndarray:
     coeffs = coefficients_reference(x, levels)
     if mode != "none":
         ts = thresholds_reference(coeffs, n)
-        coeffs = [coeffs[0]] + [_threshold(d, t, mode)
-                                for d, t in zip(coeffs[1:], ts, strict=True)]
+        coeffs = [coeffs[0]] + [_threshold(d, t, mode) for d, t in zip(coeffs[1:], ts, strict=True)]
     return pywt.waverec(coeffs, WAVELET, mode="symmetric")[:n]
 
 
@@ -137,19 +146,19 @@ def denoise_reference(x, levels: int, mode: str = "soft") -> np.ndarray:
 class FixedFormat:
     """Word lengths of the core for one sample width (see the module docstring)."""
 
-    data_width: int      # D
-    coef_frac: int       # C: fraction bits of the mode-3 output words
+    data_width: int  # D
+    coef_frac: int  # C: fraction bits of the mode-3 output words
 
     @property
-    def frac(self) -> int:            # F
+    def frac(self) -> int:  # F
         return WORD_FRAC
 
     @property
-    def word(self) -> int:            # W
+    def word(self) -> int:  # W
         return self.data_width + GROWTH_BITS + WORD_FRAC
 
     @property
-    def median_bits(self) -> int:     # B: bits of the truncated magnitudes
+    def median_bits(self) -> int:  # B: bits of the truncated magnitudes
         return self.data_width + GROWTH_BITS - 1 + MEDIAN_FRAC
 
     @property
@@ -175,19 +184,20 @@ def fixed_format(data_width: int = 16, coef_frac: int | None = None) -> FixedFor
     return FixedFormat(data_width, c)
 
 
-def quantized_filters() -> tuple[np.ndarray, np.ndarray]:
+def quantized_filters() -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """(h_q, g_q): db5 dec_lo rounded to 17 fraction bits (half away from zero) and its
     quadrature mirror g_q[k] = (-1)^(k+1) h_q[9-k] (int64)."""
     h = np.asarray(pywt.Wavelet(WAVELET).dec_lo)
-    hq = (np.sign(h) * np.floor(np.abs(h) * 2 ** FILTER_FRAC + 0.5)).astype(np.int64)
-    gq = np.array([(-1) ** (k + 1) * hq[FILTER_LEN - 1 - k] for k in range(FILTER_LEN)],
-                  dtype=np.int64)
+    hq = (np.sign(h) * np.floor(np.abs(h) * 2**FILTER_FRAC + 0.5)).astype(np.int64)
+    gq = np.array(
+        [(-1) ** (k + 1) * hq[FILTER_LEN - 1 - k] for k in range(FILTER_LEN)], dtype=np.int64
+    )
     return hq, gq
 
 
 def threshold_constant(n: int, j: int) -> int:
     """K_j = floor(sqrt(2 ln(N/2^j)) / 0.6745 * 2^14 + 0.5): the RTL's localparam."""
-    return int(math.floor(threshold_factor(n, j) * 2 ** K_FRAC + 0.5))
+    return int(math.floor(threshold_factor(n, j) * 2**K_FRAC + 0.5))
 
 
 def _symmetric_index(m: np.ndarray, n: int) -> np.ndarray:
@@ -217,7 +227,7 @@ def analysis_fixed(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     lout = (n + FILTER_LEN - 1) // 2
     hq, gq = quantized_filters()
     idx = _symmetric_index(2 * np.arange(lout)[:, None] + 1 - np.arange(FILTER_LEN)[None, :], n)
-    window = v[idx]                          # window[o, k] = v_ext[2o+1-k]
+    window = v[idx]  # window[o, k] = v_ext[2o+1-k]
     return (_round_shift(window @ hq, FILTER_FRAC), _round_shift(window @ gq, FILTER_FRAC))
 
 
@@ -270,9 +280,17 @@ def _check_frame(levels: int, mode: str, max_levels: int) -> bool:
     return 1 <= levels <= max_levels
 
 
-def denoise_fixed(samples, levels: int, mode: str = "soft", *, data_width: int = 16,
-                  window: int | None = None, coef_frac: int | None = None, tag: int = 0,
-                  max_levels: int = MAX_LEVELS) -> tuple[np.ndarray, int]:
+def denoise_fixed(
+    samples: Samples,
+    levels: int,
+    mode: str = "soft",
+    *,
+    data_width: int = 16,
+    window: int | None = None,
+    coef_frac: int | None = None,
+    tag: int = 0,
+    max_levels: int = MAX_LEVELS,
+) -> tuple[NDArray[np.int64], int]:
     """Bit-true model of dwt_db5_pipeline for one frame: integer samples in, integer
     samples out (or coefficients for mode 'coefficients'), and the status word.
 
@@ -300,7 +318,7 @@ def denoise_fixed(samples, levels: int, mode: str = "soft", *, data_width: int =
     for j in range(1, levels + 1):
         approx, d = analysis_fixed(approx)
         _check_word(approx, fmt, f"cA_{j}")
-        details.append(_check_word(d, fmt, f"cD_{j}"))   # details[j-1] = cD_j
+        details.append(_check_word(d, fmt, f"cD_{j}"))  # details[j-1] = cD_j
     if mode == "coefficients":
         drop = fmt.frac - fmt.coef_frac
         words = np.concatenate([approx] + details[::-1])
@@ -334,17 +352,31 @@ def decode_header(word: int, max_levels: int = MAX_LEVELS) -> tuple[int, str, in
     return levels, mode, (word >> 8) & 0xFF, bad
 
 
-def core_frame(header: int, samples, *, data_width: int = 16, window: int | None = None,
-               coef_frac: int | None = None, max_levels: int = MAX_LEVELS
-               ) -> list[tuple[int, int]]:
+def core_frame(
+    header: int,
+    samples: Samples,
+    *,
+    data_width: int = 16,
+    window: int | None = None,
+    coef_frac: int | None = None,
+    max_levels: int = MAX_LEVELS,
+) -> list[tuple[int, int]]:
     """The (data, control) words dwt_db5_pipeline sends for one complete frame: the
     32-bit output words (control 0) and the status word (control 1)."""
     levels, mode, tag, bad = decode_header(header, max_levels)
     n = len(samples) if window is None else window
     if bad:
         return [((tag << 8) | STATUS_BAD_HEADER, 1)]
-    out, status = denoise_fixed(samples, levels, mode, data_width=data_width, window=n,
-                                coef_frac=coef_frac, tag=tag, max_levels=max_levels)
+    out, status = denoise_fixed(
+        samples,
+        levels,
+        mode,
+        data_width=data_width,
+        window=n,
+        coef_frac=coef_frac,
+        tag=tag,
+        max_levels=max_levels,
+    )
     return [(int(v) & 0xFFFFFFFF, 0) for v in out] + [(status, 1)]
 
 
@@ -356,9 +388,16 @@ def split_coefficients(words: np.ndarray, n: int, levels: int) -> list[np.ndarra
 
 
 # ============================================================================ channels
-def denoise_signal(x, levels: int, *, mode: str = "soft", model: str = "float",
-                   window: int = 75, full_scale: float | None = None,
-                   data_width: int = 16) -> np.ndarray:
+def denoise_signal(
+    x: npt.ArrayLike,
+    levels: int,
+    *,
+    mode: str = "soft",
+    model: str = "float",
+    window: int = 75,
+    full_scale: float | None = None,
+    data_width: int = 16,
+) -> NDArray[np.float64]:
     """A whole channel in non-overlapping windows of `window` samples (thesis §3.4.5);
     model 'fixed' scales by full_scale to data_width-bit integers, runs the bit-true
     model and scales back.
@@ -382,7 +421,7 @@ def denoise_signal(x, levels: int, *, mode: str = "soft", model: str = "float",
         lo, hi = -(1 << (data_width - 1)), (1 << (data_width - 1)) - 1
     out = np.empty_like(x)
     for start in range(0, len(x), window):
-        seg = x[start:start + window]
+        seg = x[start : start + window]
         n = len(seg)
         if n < window:
             seg = np.pad(seg, (0, window - n), mode="symmetric")
@@ -392,7 +431,7 @@ def denoise_signal(x, levels: int, *, mode: str = "soft", model: str = "float",
             xi = np.clip(np.round(seg * scale), lo, hi).astype(np.int64)
             yi, _ = denoise_fixed(xi, levels, mode, data_width=data_width, window=window)
             y = yi / scale
-        out[start:start + n] = y[:n]
+        out[start : start + n] = y[:n]
     return out
 
 
@@ -447,14 +486,24 @@ def _quantized_matrices(n_in: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, 
     hq, gq = quantized_filters()
     w = pywt.Wavelet(WAVELET)
     h, g = np.asarray(w.dec_lo), np.asarray(w.dec_hi)
-    scale = 2.0 ** -FILTER_FRAC
-    return (_analysis_matrix(n_in, hq * scale), _analysis_matrix(n_in, gq * scale),
-            _analysis_matrix(n_in, h), _analysis_matrix(n_in, g))
+    scale = 2.0**-FILTER_FRAC
+    return (
+        _analysis_matrix(n_in, hq * scale),
+        _analysis_matrix(n_in, gq * scale),
+        _analysis_matrix(n_in, h),
+        _analysis_matrix(n_in, g),
+    )
 
 
-def error_bound(x, levels: int, mode: str = "soft", *, data_width: int = 16,
-                coef_frac: int | None = None, window: int | None = None
-                ) -> tuple[np.ndarray, np.ndarray]:
+def error_bound(
+    x: npt.ArrayLike,
+    levels: int,
+    mode: str = "soft",
+    *,
+    data_width: int = 16,
+    coef_frac: int | None = None,
+    window: int | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """(reference, bound): the float64 result for the integer window x and a rigorous
     bound on |core - reference| per output word, both in input LSBs (mode
     'coefficients': pywt.wavedec order, the core's words times 2^-C; else the de-noised
@@ -505,16 +554,16 @@ def error_bound(x, levels: int, mode: str = "soft", *, data_width: int = 16,
     hq_taps, gq_taps = quantized_filters()
     w = pywt.Wavelet(WAVELET)
     h_taps, g_taps = np.asarray(w.dec_lo), np.asarray(w.dec_hi)
-    scale = 2.0 ** -FILTER_FRAC
+    scale = 2.0**-FILTER_FRAC
     r, e_r = approx, e_a
     for j in range(levels, 0, -1):
         d, e_d = refs_d[j - 1], errs_d[j - 1]
         if mode != "none":
             med = float(np.median(np.abs(d)))
             k_exact = threshold_factor(n, j)
-            k_q = threshold_constant(n, j) * 2.0 ** -K_FRAC
+            k_q = threshold_constant(n, j) * 2.0**-K_FRAC
             t = med * k_exact
-            dt = k_q * (float(e_d.max()) + 2.0 ** -MEDIAN_FRAC) + med * abs(k_q - k_exact) + rho
+            dt = k_q * (float(e_d.max()) + 2.0**-MEDIAN_FRAC) + med * abs(k_q - k_exact) + rho
             if mode == "soft":
                 e_d = e_d + dt
                 d = _threshold(d, t, "soft")
@@ -527,8 +576,13 @@ def error_bound(x, levels: int, mode: str = "soft", *, data_width: int = 16,
         sg_q = _synthesis_matrix(lengths[j], out_len, gq_taps * scale)
         sh = _synthesis_matrix(lengths[j], out_len, h_taps)
         sg = _synthesis_matrix(lengths[j], out_len, g_taps)
-        e_r = (np.abs(sh_q) @ e_r + np.abs(sg_q) @ e_d + np.abs(sh_q - sh) @ np.abs(r)
-               + np.abs(sg_q - sg) @ np.abs(d) + (rho if j > 1 else 0.5))
+        e_r = (
+            np.abs(sh_q) @ e_r
+            + np.abs(sg_q) @ e_d
+            + np.abs(sh_q - sh) @ np.abs(r)
+            + np.abs(sg_q - sg) @ np.abs(d)
+            + (rho if j > 1 else 0.5)
+        )
         r = sh @ r + sg @ d
     ref = np.clip(r, fmt.sample_min, fmt.sample_max)
     return ref, e_r + slack
