@@ -42,7 +42,7 @@ module tb_dwt #(
     wire        s_control, s_exists, s_read;
     wire [31:0] m_data;
     wire        m_control, m_write, m_full;
-    wire        rst_k, rst_out;
+    wire        rst_k;
 
     fsl_if #(.C_FSL_DEPTH(C_FSL_DEPTH)) u_in (
         .FSL_Clk(clk), .SYS_Rst(rst), .FSL_Rst(rst_k),
@@ -69,7 +69,7 @@ module tb_dwt #(
     );
 
     fsl_if #(.C_FSL_DEPTH(C_FSL_DEPTH)) u_out (
-        .FSL_Clk(clk), .SYS_Rst(rst), .FSL_Rst(rst_out),
+        .FSL_Clk(clk), .SYS_Rst(rst), .FSL_Rst(),
         .FSL_M_Clk(clk), .FSL_M_Data(m_data), .FSL_M_Control(m_control),
         .FSL_M_Write(m_write), .FSL_M_Full(m_full),
         .FSL_S_Clk(clk), .FSL_S_Data(out_data), .FSL_S_Control(out_control),
