@@ -21,14 +21,16 @@ from typing import Any
 
 import yaml
 
+from ncu.cli import UserError
 from ncu.paths import repo_root
 
 #: where the .core files live, relative to the repository root (as in fusesoc.conf)
 LIBRARIES = ("hdl", "sim/tb")
 
 
-class ManifestError(Exception):
-    """A core, target or file that the manifests do not have."""
+class ManifestError(UserError):
+    """A core, target or file that the manifests do not have (the CLI prints it as one
+    line)."""
 
 
 @dataclass(frozen=True)
