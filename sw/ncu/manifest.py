@@ -111,7 +111,7 @@ def _dep_name(dep: str) -> str:
     return dep.lstrip("<>=^~!").split(":")[2]
 
 
-def _entries(fs: dict[str, Any]) -> list[tuple[str, str]]:
+def fileset_entries(fs: dict[str, Any]) -> list[tuple[str, str]]:
     """(relative path, file type) of every file a fileset lists."""
     default_type = fs.get("file_type", "")
     result = []
@@ -133,7 +133,7 @@ def _collect(c: Core, target: str, out: dict[Path, SourceFile], stack: tuple[str
         fs = c.filesets[fs_name] or {}
         for dep in fs.get("depend", []):
             _collect(core(_dep_name(dep)), "default", out, (*stack, c.name))
-        for rel, ftype in _entries(fs):
+        for rel, ftype in fileset_entries(fs):
             path = (c.root / rel).resolve()
             if not path.is_file():
                 raise ManifestError(f"core {c.name}: file {rel} not found ({path})")
@@ -155,7 +155,7 @@ def own_files(name: str, file_types: tuple[str, ...] = ("verilogSource",)) -> li
     c = core(name)
     result: list[Path] = []
     for fs_name in c.target("default").get("filesets", []):
-        for rel, ftype in _entries(c.filesets[fs_name] or {}):
+        for rel, ftype in fileset_entries(c.filesets[fs_name] or {}):
             if not file_types or ftype in file_types:
                 result.append((c.root / rel).resolve())
     return result
