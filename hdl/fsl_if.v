@@ -1,5 +1,5 @@
 // FSL link: a first-word-fall-through FIFO with the ports and cycle timing of Xilinx
-// fsl_v20 in synchronous mode (C_ASYNC_CLKS = 0).
+// fsl_v20 in synchronous mode (C_ASYNC_CLKS = 0); docs/design.md §3.1 and §4.4.
 //
 // Timing (every flag is a register, as in fsl_v20's SRL FIFO):
 //   - a word written at edge k (FSL_M_Write=1, FSL_M_Full=0) is on FSL_S_Data /
@@ -16,9 +16,8 @@
 // which clears the link at the next edge; FSL_Rst is also held for 16 clocks after
 // configuration (fsl_v20 uses an SRL16 for this power-on reset).
 // Storage: C_IMPL_STYLE = 0 keeps up to 32 words in LUT RAM (async read, the head
-// word is read combinationally) and block RAM above that; 1 forces block RAM.
-// Yosys on xc3s, 33-bit words: 32 words = 210 LUTs, 29 FFs in LUT RAM or 166 LUTs,
-// 99 FFs, 1 RAMB16 in block RAM; 64 words = 415 LUTs in LUT RAM, so 32 is the cut.
+// word is read combinationally) and block RAM above that (past 32 words LUT RAM costs
+// more than a block RAM and its queue: `make area`); 1 forces block RAM.
 // Block RAM reads take a clock, so that variant keeps the two oldest words in a
 // register queue and refills it from the RAM one read ahead.
 

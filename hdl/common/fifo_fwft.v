@@ -17,10 +17,8 @@
 // RAM plus flip-flops. The RAM never holds C_DEPTH words at once (the head register holds one
 // whenever the RAM is not empty for more than one clock), so write and read
 // addresses differ whenever both ports are active: no read-during-write case.
-// C_MEM_STYLE 0 picks LUT RAM up to 32 words and block RAM above, as fsl_if (Yosys
-// 0.23 on xc3s, 8-bit words: 16 words = 8 RAM16X1D (16 LUTs) + 17 LUTs; 32 words =
-// 32 + 32 LUTs in LUT RAM or 1 RAMB16 + 22 LUTs; one RAMB16 up to 2048 words, two
-// (RAMB16_S4_S4) at 4096).
+// C_MEM_STYLE 0 picks LUT RAM up to 32 words and block RAM above, as fsl_if
+// (docs/design.md §3.3; the areas: `make area`).
 
 `resetall
 `timescale 1ns / 1ps
