@@ -23,8 +23,9 @@ from cocotbext.axi import AxiLiteBus, AxiLiteMaster, AxiResp  # type: ignore[imp
 from cocotbext.uart import UartSink, UartSource  # type: ignore[import-untyped]
 
 import harness
-from bfm.fsl import Scoreboard
+from bfm.bench import pauses
 from bfm.handshake import HandshakeChecker
+from bfm.scoreboard import Scoreboard
 
 CORE = "axi_uart_buffered"
 PERIOD_NS = 20
@@ -35,12 +36,6 @@ RX_OCC, TX_OCC, RX_THR, IRQ_CFG, INFO, LINE = 0x10, 0x14, 0x18, 0x1C, 0x20, 0x24
 ST_RX_VALID, ST_TX_EMPTY, ST_TX_FULL, ST_IE = 0x01, 0x04, 0x08, 0x10
 CR_RST_TX, CR_RST_RX, CR_IE = 0x01, 0x02, 0x10
 LN_TX_DROP, LN_RX_LINE = 0x02, 0x10
-
-
-def _random_pauses(seed: int, p: float):
-    rng = random.Random(seed)
-    while True:
-        yield int(rng.random() < p)
 
 
 class TB:
@@ -221,7 +216,7 @@ async def full_duplex(dut, traffic: tuple[str, str]) -> None:
     reads a stream arriving on RX, reads and writes interleaved on the bus, under
     random idle / back-pressure: both directions scoreboarded byte by byte."""
     tb = TB(dut)
-    gens = {"none": None, "random": lambda k: _random_pauses(cocotb.RANDOM_SEED + k, 0.4)}
+    gens = {"none": None, "random": lambda k: pauses["random30"](cocotb.RANDOM_SEED + k)}
     tb.set_idle_generator(gens[traffic[0]])
     tb.set_backpressure_generator(gens[traffic[1]])
     await tb.reset()

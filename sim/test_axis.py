@@ -18,8 +18,6 @@ never completed (the kernels send nothing for an open frame).
 
 from __future__ import annotations
 
-import random
-
 import cocotb
 import numpy as np
 import pytest
@@ -28,8 +26,9 @@ from cocotb.triggers import ClockCycles, FallingEdge, with_timeout
 from cocotbext.axi import AxiStreamBus, AxiStreamFrame, AxiStreamSink, AxiStreamSource  # type: ignore[import-untyped]
 
 import harness
-from bfm.fsl import Scoreboard
+from bfm.bench import pauses
 from bfm.handshake import HandshakeChecker
+from bfm.scoreboard import Scoreboard
 from ncu import wavelet as wv
 from ncu.linalg import gauss_jordan_inv_status, to_words
 
@@ -37,20 +36,7 @@ PERIOD_NS = 10
 Word = tuple[int, int]  # (data, FSL control bit)
 
 
-def _random_pauses(seed: int, p: float):
-    rng = random.Random(seed)
-    while True:
-        yield int(rng.random() < p)
-
-
-def _bursty(seed: int):
-    rng = random.Random(seed)
-    while True:
-        yield from [0] * rng.randint(1, 12)
-        yield from [1] * rng.randint(1, 12)
-
-
-PAUSES = {"none": None, "random": lambda s: _random_pauses(s, 0.4), "bursty": _bursty}
+PAUSES = {"none": None, "random": pauses["random30"], "bursty": pauses["bursty"]}
 TRAFFIC = [("none", "none"), ("random", "random"), ("bursty", "none"), ("none", "bursty")]
 
 
