@@ -318,30 +318,27 @@ async def innovation(dut) -> None:
 def kalman_innovations(max_frames: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """The 6x6 innovation covariances the float32 navigator inverts on the recorded drive
     (1 Hz GNSS, 20 s outages), with the inverses it got from the model. Captured by
-    wrapping the navigator's Gauss-Jordan function; evenly thinned to `max_frames`, the
-    first update after every outage (the largest P) always kept."""
-    from ncu import data, navigate
+    giving the navigator a recording wrapper of the Gauss-Jordan model as its inverse;
+    evenly thinned to `max_frames`, the first update after every outage (the largest P)
+    always kept."""
+    from ncu import data, nav
+    from ncu.linalg import gauss_jordan_inv
     from ncu.paths import repo_root
 
     drive = repo_root() / "data" / "drive_0708"
     assert (drive / "gnss_1934_sf.pos").is_file(), f"recorded drive not found at {drive}"
     captured: list[tuple[float, np.ndarray, np.ndarray]] = []
-    model = navigate.gauss_jordan_inv
 
     def recording(s, **kwargs):
-        x = model(s, **kwargs)
+        x = gauss_jordan_inv(s, **kwargs)
         if np.shape(s) == (6, 6) and kwargs.get("dtype") == np.float32:
             captured.append((len(captured), np.array(s, np.float32), x))
         return x
 
     ds = data.load(drive)
-    outages = navigate.outage_series(20.0, span=float(ds.gnss.t[-1] - ds.gnss.t[0]))
-    navigate.gauss_jordan_inv = recording
-    try:
-        navigate.run(ds, navigate.NavConfig(precision="float32"), outages=outages,
-                     gnss_rate=1.0)
-    finally:
-        navigate.gauss_jordan_inv = model
+    outages = nav.outage_series(20.0, span=float(ds.gnss.t[-1] - ds.gnss.t[0]))
+    nav.run(ds, nav.NavConfig(precision="float32"), outages=outages, gnss_rate=1.0,
+            inverse=recording)
     assert len(captured) > 100, f"only {len(captured)} 6x6 inversions captured"
     # the first inversion after a jump in the position variance: an outage just ended
     var = np.array([float(s[0, 0]) for _, s, _ in captured])

@@ -1,151 +1,175 @@
-"""Navigation data sets: the generic CSV format (DESIGN.md §5) and the native files of
-the recorded drive `drive_0708` (RTKLIB `.pos`, IMU CSV with an RTKLIB time-tag file).
+"""Navigation data sets: a folder of files described by its `nav.toml`, or the generic
+CSV format of DESIGN.md §5 (imu.csv, gnss.csv, optional truth.csv) with or without one.
 
-In memory every data set is a `Dataset`: IMU samples in the body frame (x right,
-y forward, z up; rad/s, m/s^2), GNSS epochs (geodetic position of the antenna in rad
-and m, ENU velocity, standard deviations, fix quality), optional truth, and the
-`Mounting` (lever arms, IMU-to-vehicle misalignment) the navigator needs. Times are
-seconds (GPS seconds of week for drive_0708).
+In memory every data set is a `Dataset` (ncu.records): IMU samples in the body frame
+(x right, y forward, z up; rad/s, m/s^2), GNSS epochs (geodetic antenna position in rad
+and m, ENU velocity, standard deviations, fix quality), optional truth, the `Mounting`
+(lever arms, IMU-to-vehicle misalignment) and the IMU error profile. No data set's
+values are in this code: axes, units, time offset, lever arms, mounting and profile
+come from `nav.toml` (docs/navigation.md lists its keys) or take the conservative
+defaults below, which are listed in `Dataset.defaults` and printed by the commands.
 
-Bad input raises `DataError` naming the file and the line (the CLI prints it as one
-line, no traceback).
+Layouts: a folder with a `nav.toml` (its [imu] and [gnss] tables name the files and
+formats); else a folder with imu.csv and gnss.csv (generic); anything else is an error.
+Bad input raises `DataError` naming the file and the line (the CLI prints one line).
 """
 
 from __future__ import annotations
 
 import csv
-import datetime as _dt
-import json
 import math
-import struct
-from dataclasses import dataclass, field, replace
+import tomllib
+from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from ncu import attitude
-from ncu.imu import DEG, PROFILES, to_si
+from ncu import formats
+from ncu.imu import DEG, GENERIC_MEMS, PROFILES, ImuProfile, profile_from_dict, to_si
+from ncu.records import (  # noqa: F401  (re-exported: the data set records live here)
+    Q_DGPS,
+    Q_FIX,
+    Q_FLOAT,
+    Q_SINGLE,
+    DataError,
+    Dataset,
+    GnssData,
+    ImuData,
+    Mounting,
+    Truth,
+)
 
 IMU_COLUMNS = ("t", "wx", "wy", "wz", "fx", "fy", "fz")
 GNSS_COLUMNS = ("t", "lat", "lon", "h", "vE", "vN", "vU", "sd_pos", "sd_vel")
 GNSS_OPTIONAL = ("vE", "vN", "vU", "sd_pos", "sd_vel")
 TRUTH_COLUMNS = ("t", "lat", "lon", "h", "vE", "vN", "vU", "roll", "pitch", "yaw")
+CONFIG_NAME = "nav.toml"
 
-# GNSS fix quality (RTKLIB Q): 1 fixed, 2 float, 4 DGPS, 5 single; 0 unknown
-Q_FIX, Q_FLOAT, Q_DGPS, Q_SINGLE = 1, 2, 4, 5
+# the keys nav.toml may hold (a misspelt key is an error, not silently ignored)
+SCHEMA: dict[str, dict[str, Any]] = {
+    "": {"name": str},
+    "imu": {"file": str, "columns": list, "time": str, "time_unit": str, "time_tags": str,
+            "gyro": list, "accel": list, "gyro_unit": str, "accel_unit": str, "axes": list,
+            "time_offset": float},
+    "gnss": {"file": str, "format": str, "velocity_window": float, "leap_seconds": float,
+             "hdop_sd": float, "date": str},
+    "truth": {"file": str},
+    "mounting": {"lever_gnss": list, "lever_nhc": list, "lever_nhc_vertical": list,
+                 "misalignment_deg": list, "estimate": bool, "misalignment_sd_deg": list},
+    "profile": {"name": str, "file": str, **{k: float for k in (
+        "gyro_arw", "accel_vrw", "gyro_bias", "accel_bias", "gyro_gm_sd", "gyro_gm_tau",
+        "accel_gm_sd", "accel_gm_tau", "gyro_scale", "accel_scale", "gyro_vibration",
+        "accel_vibration")}, "source": str},
+}
 
-
-class DataError(Exception):
-    """Bad input data; the message names the file (and line)."""
-
-    def __init__(self, path: Path | str, message: str, line: int | None = None):
-        where = f"{path}:{line}" if line is not None else f"{path}"
-        super().__init__(f"{where}: {message}")
-        self.path, self.line = Path(path), line
-
-
-@dataclass(frozen=True)
-class ImuData:
-    t: np.ndarray             # [N] s
-    w: np.ndarray             # [N,3] rad/s, body frame
-    f: np.ndarray             # [N,3] m/s^2, body frame
-
-    def __len__(self) -> int:
-        return len(self.t)
-
-
-@dataclass(frozen=True)
-class GnssData:
-    t: np.ndarray             # [M] s
-    lat: np.ndarray           # [M] rad
-    lon: np.ndarray           # [M] rad
-    h: np.ndarray             # [M] m (ellipsoidal)
-    v: np.ndarray             # [M,3] ENU m/s, NaN where the receiver gave none
-    sd_pos: np.ndarray        # [M,3] E, N, U 1-sigma [m], NaN where unknown
-    sd_vel: np.ndarray        # [M,3] [m/s], NaN where unknown
-    quality: np.ndarray       # [M] int, Q_* (0 unknown)
-
-    def __len__(self) -> int:
-        return len(self.t)
-
-    def select(self, mask: np.ndarray) -> GnssData:
-        return GnssData(*(getattr(self, k)[mask] for k in
-                          ("t", "lat", "lon", "h", "v", "sd_pos", "sd_vel", "quality")))
+# defaults for what a folder does not state, and how they are reported
+DEFAULT_MISALIGNMENT_SD_DEG = (5.0, 5.0)       # prior of the online mounting estimate
+TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
+AXES = {"x": 0, "y": 1, "z": 2}
 
 
-@dataclass(frozen=True)
-class Truth:
-    t: np.ndarray
-    lat: np.ndarray           # rad
-    lon: np.ndarray           # rad
-    h: np.ndarray
-    v: np.ndarray             # [N,3] ENU
-    rpy: np.ndarray           # [N,3] roll, pitch, azimuth [rad]
+# -- settings -------------------------------------------------------------------------
+
+def read_settings(path: Path | str) -> dict:
+    """A nav.toml as a dict, its keys checked against SCHEMA."""
+    path = Path(path)
+    try:
+        cfg = tomllib.loads(path.read_text())
+    except (OSError, UnicodeDecodeError) as err:
+        raise DataError(path, f"cannot read: {err}") from None
+    except tomllib.TOMLDecodeError as err:
+        raise DataError(path, f"not valid TOML: {err}") from None
+    check_settings(cfg, path)
+    return cfg
 
 
-@dataclass(frozen=True)
-class Mounting:
-    """Installation of the IMU in the vehicle (body frame = IMU axes after the fixed
-    axis permutation the reader applies; x right, y forward, z up).
-
-    lever_gnss: IMU -> GNSS antenna [m] in the body frame. lever_nhc: IMU -> the
-    vehicle point whose lateral velocity is zero (on the rear axle) [m];
-    lever_nhc_vertical: IMU -> the point whose vertical velocity is zero (the body's
-    pitch centre; None: lever_nhc).
-    misalignment: (roll, pitch, azimuth) [rad] of the vehicle frame relative to the
-    body frame, C_b^v = C(misalignment)ᵀ, for the non-holonomic constraints."""
-
-    lever_gnss: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    lever_nhc: tuple[float, float, float] = (0.0, 0.0, 0.0)
-    lever_nhc_vertical: tuple[float, float, float] | None = None
-    misalignment: tuple[float, float, float] = (0.0, 0.0, 0.0)
-
-    def c_bv(self) -> np.ndarray:
-        """C_b^v: body-frame vectors into the vehicle frame."""
-        return attitude.dcm_from_euler(*self.misalignment).T
+def check_settings(cfg: dict, path: Path | str) -> None:
+    for key, val in cfg.items():
+        if isinstance(val, dict):
+            if key not in SCHEMA or key == "":
+                raise DataError(path, f"unknown table [{key}] (known: "
+                                f"{', '.join(k for k in SCHEMA if k)})")
+            for k, v in val.items():
+                _check_key(path, f"{key}.{k}", SCHEMA[key].get(k), v)
+        else:
+            _check_key(path, key, SCHEMA[""].get(key), val)
 
 
-@dataclass(frozen=True)
-class Dataset:
-    name: str
-    imu: ImuData
-    gnss: GnssData
-    truth: Truth | None = None
-    mounting: Mounting = field(default_factory=Mounting)
-    profile: str = "icm45686"          # ncu.imu.PROFILES key for the filter's Q
-    # the receiver's velocity is the mean over this many seconds before the epoch (a
-    # Doppler or carrier-phase rate over the epoch interval); 0: instantaneous
-    gnss_vel_window: float = 0.0
-    notes: dict = field(default_factory=dict)
+def _check_key(path, name: str, typ, val) -> None:
+    if typ is None:
+        raise DataError(path, f"unknown key '{name}'")
+    ok = isinstance(val, typ) or (typ is float and isinstance(val, int)
+                                  and not isinstance(val, bool))
+    if not ok:
+        raise DataError(path, f"'{name}' must be a {typ.__name__}, not {val!r}")
 
 
-# -- generic CSV ----------------------------------------------------------------------
+def merge_settings(base: dict, over: dict) -> dict:
+    """base with over's keys replacing its own (one level of tables deep)."""
+    out = {k: (dict(v) if isinstance(v, dict) else v) for k, v in base.items()}
+    for k, v in over.items():
+        if isinstance(v, dict):
+            out.setdefault(k, {}).update(v)
+        else:
+            out[k] = v
+    return out
 
-def _read_csv(path: Path, required: tuple[str, ...], optional: tuple[str, ...] = ()):
-    """Columns of a CSV file with a header line, as float arrays. Empty cells are NaN
-    in `optional` columns and an error elsewhere; a NaN anywhere it is not allowed, a
-    missing column or a value that is not a number names the line."""
+
+def parse_override(text: str) -> dict:
+    """'table.key=value' (value in TOML syntax, e.g. imu.time_offset=-0.1,
+    mounting.lever_gnss=[0,1,0.5], profile.name="mems") -> {table: {key: value}}."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise ValueError(f"--set {text!r}: expected TABLE.KEY=VALUE")
+    try:
+        v = tomllib.loads(f"v = {value.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        v = value.strip()                            # a bare string
+    table, _, key = name.strip().rpartition(".")
+    return {table: {key: v}} if table else {key: v}
+
+
+# -- tables ---------------------------------------------------------------------------
+
+def _read_csv(path: Path, required: tuple[str, ...], optional: tuple[str, ...] = (),
+              names: list[str] | None = None):
+    """Columns of a CSV file, as float arrays: with a header line, or without one when
+    `names` gives the columns in file order (a header, if present, is then skipped).
+    Empty cells are NaN in `optional` columns and an error elsewhere; a NaN anywhere it
+    is not allowed, a missing column or a value that is not a number names the line.
+    Returns (line numbers [K], values [K, len(required)])."""
     if not path.is_file():
         raise DataError(path, "file not found")
     with path.open(newline="") as fh:
         rows = csv.reader(fh)
         try:
-            header = [h.strip() for h in next(rows)]
+            first = next(rows)
         except StopIteration:
             raise DataError(path, "empty file (expected a header line)", 1) from None
+        first = [h.strip() for h in first]
+        has_header = True
+        if names is not None:
+            try:
+                [float(x) for x in first]
+                has_header = False
+            except ValueError:
+                pass
+        header = list(names) if names is not None else first
         missing = [c for c in required if c not in header]
         if missing:
-            raise DataError(path, f"missing column(s) {', '.join(missing)} in the header "
+            raise DataError(path, f"missing column(s) {', '.join(missing)} in the "
+                            f"{'header' if names is None else 'column names'} "
                             f"(expected {', '.join(required)})", 1)
         idx = [header.index(c) for c in required]
         opt = {header.index(c) for c in optional if c in header}
         out = []
-        for lineno, row in enumerate(rows, start=2):
+        body = rows if has_header else _chain_first(first, rows)
+        for lineno, row in enumerate(body, start=2 if has_header else 1):
             if not row or all(not x.strip() for x in row):
                 continue
             if len(row) < len(header):
-                raise DataError(path, f"{len(row)} fields, the header has {len(header)}",
-                                lineno)
+                raise DataError(path, f"{len(row)} fields, expected {len(header)}", lineno)
             vals = []
             for i in idx:
                 s = row[i].strip()
@@ -172,67 +196,245 @@ def _read_csv(path: Path, required: tuple[str, ...], optional: tuple[str, ...] =
     return lines, arr
 
 
-def _check_time(path: Path, lines: np.ndarray, t: np.ndarray) -> None:
-    bad = np.nonzero(np.diff(t) <= 0)[0]
-    if len(bad):
-        i = bad[0] + 1
-        raise DataError(path, f"time is not increasing (t = {t[i]!r} after {t[i - 1]!r})",
-                        int(lines[i]))
+def _chain_first(first, rows):
+    yield first
+    yield from rows
 
 
-def read_generic(folder: Path | str) -> Dataset:
-    """A folder with imu.csv, gnss.csv (and optionally truth.csv, nav.json) in the
-    generic format of DESIGN.md §5. nav.json may hold "lever_gnss", "lever_nhc",
-    "lever_nhc_vertical" (metres, body x right / y forward / z up; see `Mounting`),
-    "misalignment_deg" (roll, pitch, azimuth), "profile" (an ncu.imu.PROFILES name) and
-    "gnss_vel_window" (s)."""
-    folder = Path(folder)
-    p = folder / "imu.csv"
-    lines, a = _read_csv(p, IMU_COLUMNS)
-    _check_time(p, lines, a[:, 0])
-    imu = ImuData(a[:, 0].copy(), a[:, 1:4].copy(), a[:, 4:7].copy())
-    p = folder / "gnss.csv"
+def _line_ends(path: Path) -> np.ndarray:
+    """Byte position after each line of a file (LF line ends)."""
+    lines = path.read_bytes().split(b"\n")
+    if lines and lines[-1] == b"":
+        lines = lines[:-1]
+    return np.cumsum([len(x) + 1 for x in lines])
+
+
+def axes_matrix(axes: list[str], path: Path | str = CONFIG_NAME) -> np.ndarray:
+    """The body axes (x right, y forward, z up) as signed sensor axes, e.g. ["y", "-x",
+    "z"]: body x = sensor y, body y = -sensor x. Returns A with body = A @ sensor; it
+    must be a rotation (a permutation with signs and determinant +1)."""
+    if len(axes) != 3:
+        raise DataError(path, f"imu.axes needs 3 entries, got {axes!r}")
+    a = np.zeros((3, 3))
+    for row, name in enumerate(axes):
+        s = str(name).strip().lower()
+        sign = -1.0 if s.startswith("-") else 1.0
+        s = s.lstrip("+-")
+        if s not in AXES:
+            raise DataError(path, f"imu.axes: '{name}' is not one of x, y, z, -x, -y, -z")
+        a[row, AXES[s]] = sign
+    if abs(np.linalg.det(a) - 1.0) > 1e-9:
+        raise DataError(path, f"imu.axes {axes!r} is not a right-handed rotation of the "
+                        "sensor axes (each axis once, determinant +1)")
+    return a
+
+
+def _triple(path, cfg: dict, key: str, default) -> tuple[float, float, float]:
+    v = cfg.get(key, default)
+    if v is None:
+        return None  # type: ignore[return-value]
+    if len(v) != 3:
+        raise DataError(path, f"'{key}' needs 3 numbers, got {v!r}")
+    return (float(v[0]), float(v[1]), float(v[2]))
+
+
+# -- readers --------------------------------------------------------------------------
+
+def _read_imu(folder: Path, icfg: dict, cfgpath: Path, notes: dict) -> ImuData:
+    p = folder / icfg.get("file", "imu.csv")
+    names = icfg.get("columns")
+    tcol = icfg.get("time", "t")
+    gcols = list(icfg.get("gyro", ["wx", "wy", "wz"]))
+    acols = list(icfg.get("accel", ["fx", "fy", "fz"]))
+    lines, a = _read_csv(p, (tcol, *gcols, *acols), (),
+                         None if names is None else [str(x) for x in names])
+    try:
+        tk = TIME_UNITS[icfg.get("time_unit", "s")]
+        gyro, accel = to_si(a[:, 1:4], a[:, 4:7], gyro_unit=icfg.get("gyro_unit", "rad/s"),
+                            accel_unit=icfg.get("accel_unit", "m/s^2"))
+    except KeyError as err:
+        raise DataError(cfgpath, f"unknown unit {err} (time: {', '.join(TIME_UNITS)}; "
+                        "gyro: rad/s, deg/s; accel: m/s^2, g)") from None
+    t = a[:, 0] * tk
+    if "time_tags" in icfg:
+        ends = _line_ends(p)
+        data_rows = np.isin(np.arange(1, len(ends) + 1), lines)
+        tick = t - t[0]
+        formats.check_time(p, lines, tick)
+        t, tag_notes = formats.tagged_times(tick, ends, data_rows,
+                                            folder / icfg["time_tags"])
+        notes.update(tag_notes)
+    else:
+        formats.check_time(p, lines, t)
+    axes = axes_matrix(list(icfg.get("axes", ["x", "y", "z"])), cfgpath)
+    return ImuData(t + float(icfg.get("time_offset", 0.0)), gyro @ axes.T, accel @ axes.T)
+
+
+def _read_gnss(folder: Path, gcfg: dict, cfgpath: Path) -> GnssData:
+    fmt = gcfg.get("format", "generic")
+    p = folder / gcfg.get("file", "gnss.csv")
+    if fmt == "rtklib-pos":
+        return formats.read_rtklib_pos(p)
+    if fmt == "nmea":
+        return formats.read_nmea(p, leap_seconds=float(gcfg.get("leap_seconds", 18.0)),
+                                 hdop_sd=float(gcfg.get("hdop_sd", 2.0)),
+                                 date=gcfg.get("date"))
+    if fmt != "generic":
+        raise DataError(cfgpath, f"gnss.format '{fmt}': one of generic, rtklib-pos, nmea")
     lines, g = _read_csv(p, GNSS_COLUMNS, GNSS_OPTIONAL)
-    _check_time(p, lines, g[:, 0])
+    formats.check_time(p, lines, g[:, 0])
     for col, name, lim in ((1, "lat", 90.0), (2, "lon", 360.0)):
         bad = np.nonzero(np.abs(g[:, col]) > lim)[0]
         if len(bad):
             raise DataError(p, f"{name} {g[bad[0], col]} deg out of range", int(lines[bad[0]]))
     n = len(g)
-    gnss = GnssData(g[:, 0].copy(), np.radians(g[:, 1]), np.radians(g[:, 2]), g[:, 3].copy(),
+    return GnssData(g[:, 0].copy(), np.radians(g[:, 1]), np.radians(g[:, 2]), g[:, 3].copy(),
                     g[:, 4:7].copy(), np.repeat(g[:, 7:8], 3, axis=1),
                     np.repeat(g[:, 8:9], 3, axis=1), np.zeros(n, dtype=int))
-    truth = None
-    p = folder / "truth.csv"
-    if p.exists():
-        lines, r = _read_csv(p, TRUTH_COLUMNS)
-        _check_time(p, lines, r[:, 0])
-        truth = Truth(r[:, 0].copy(), np.radians(r[:, 1]), np.radians(r[:, 2]), r[:, 3].copy(),
-                      r[:, 4:7].copy(), np.radians(r[:, 7:10]))
-    mounting, profile, vel_window = Mounting(), "icm45686", 0.0
-    p = folder / "nav.json"
-    if p.exists():
-        try:
-            cfg = json.loads(p.read_text())
-            lv = cfg.get("lever_nhc_vertical")
-            mounting = Mounting(
-                lever_gnss=tuple(float(x) for x in cfg.get("lever_gnss", (0, 0, 0))),
-                lever_nhc=tuple(float(x) for x in cfg.get("lever_nhc", (0, 0, 0))),
-                lever_nhc_vertical=None if lv is None else tuple(float(x) for x in lv),
-                misalignment=tuple(float(x) for x in np.radians(
-                    [float(x) for x in cfg.get("misalignment_deg", (0, 0, 0))])))
-            profile = str(cfg.get("profile", profile))
-            vel_window = float(cfg.get("gnss_vel_window", 0.0))
-        except (ValueError, TypeError, AttributeError) as err:
-            raise DataError(p, f"bad settings file: {err}") from None
-        if profile not in PROFILES:
-            raise DataError(p, f"unknown IMU profile '{profile}' (one of "
-                            f"{', '.join(PROFILES)})")
-    return Dataset(folder.name, imu, gnss, truth, mounting, profile, vel_window)
+
+
+def _read_truth(p: Path) -> Truth:
+    lines, r = _read_csv(p, TRUTH_COLUMNS)
+    formats.check_time(p, lines, r[:, 0])
+    return Truth(r[:, 0].copy(), np.radians(r[:, 1]), np.radians(r[:, 2]), r[:, 3].copy(),
+                 r[:, 4:7].copy(), np.radians(r[:, 7:10]))
+
+
+def _profile(folder: Path, pcfg: dict, cfgpath: Path) -> ImuProfile | str:
+    if "file" in pcfg:
+        p = folder / pcfg["file"]
+        sub = read_settings(p).get("profile", {})
+        return _profile(p.parent, {k: v for k, v in sub.items() if k != "file"}, p)
+    values = {k: v for k, v in pcfg.items() if k not in ("name", "source")}
+    name = pcfg.get("name", "custom" if values else GENERIC_MEMS.name)
+    if not values:
+        if name not in PROFILES:
+            raise DataError(cfgpath, f"unknown IMU profile '{name}' (one of "
+                            f"{', '.join(PROFILES)}, or give its values)")
+        return name
+    try:
+        return profile_from_dict({"name": name, **values})
+    except (TypeError, ValueError) as err:
+        raise DataError(cfgpath, f"[profile]: {err}") from None
+
+
+def load(folder: Path | str, settings: dict | None = None,
+         config: Path | str | None = None) -> Dataset:
+    """A data folder: its nav.toml (or `config`) describes the files; without one the
+    generic layout (imu.csv, gnss.csv) with conservative defaults. `settings` (nested
+    dict, as nav.toml) override the file's values (the CLI's --set)."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise DataError(folder, "not a folder")
+    cfgpath = Path(config) if config is not None else folder / CONFIG_NAME
+    if config is not None and not cfgpath.is_file():
+        raise DataError(cfgpath, "settings file not found")
+    if cfgpath.is_file():
+        cfg, source = read_settings(cfgpath), cfgpath.name
+    elif (folder / "imu.csv").exists() and (folder / "gnss.csv").exists():
+        cfg, source = {}, "defaults"
+    else:
+        raise DataError(folder, "not a data set: no known layout (expected imu.csv and "
+                        f"gnss.csv in the generic format, or a {CONFIG_NAME} naming the "
+                        "files; see docs/navigation.md)")
+    if settings:
+        check_settings(settings, "--set")
+        cfg = merge_settings(cfg, settings)
+        source += " + overrides"
+    icfg, gcfg = cfg.get("imu", {}), cfg.get("gnss", {})
+    mcfg, pcfg = cfg.get("mounting", {}), cfg.get("profile", {})
+    notes: dict = {"settings": source}
+    imu = _read_imu(folder, icfg, cfgpath, notes)
+    gnss = _read_gnss(folder, gcfg, cfgpath)
+    if gcfg.get("format", "generic") != "generic":
+        # GPST since the GPS epoch -> GPS seconds of week (the IMU too when its times
+        # came from time tags; otherwise its file must already be in seconds of week)
+        week = formats.gps_week(float(gnss.t[0]))
+        gnss = replace(gnss, t=gnss.t - week * formats.WEEK)
+        if "time_tags" in icfg:
+            imu = replace(imu, t=imu.t - week * formats.WEEK)
+        notes["gps_week"] = week
+    elif "time_tags" in icfg:
+        raise DataError(cfgpath, "imu.time_tags gives GPST times: the GNSS must be in GPST "
+                        "too (gnss.format rtklib-pos or nmea)")
+    tpath = folder / cfg.get("truth", {}).get("file", "truth.csv")
+    truth = _read_truth(tpath) if tpath.exists() else None
+
+    defaults = []
+    if "profile" not in cfg:
+        defaults.append(f"profile: {GENERIC_MEMS.name} (conservative generic MEMS)")
+    if "lever_gnss" not in mcfg:
+        defaults.append("mounting.lever_gnss: 0 (antenna at the IMU)")
+    if "misalignment_deg" not in mcfg:
+        defaults.append("mounting.misalignment_deg: 0, pitch and azimuth estimated online "
+                        f"(prior {DEFAULT_MISALIGNMENT_SD_DEG[0]:g} deg)")
+    if "time_offset" not in icfg:
+        defaults.append("imu.time_offset: 0 s")
+    if "velocity_window" not in gcfg:
+        defaults.append("gnss.velocity_window: 0 s (instantaneous velocity)")
+    if "axes" not in icfg:
+        defaults.append("imu.axes: x right, y forward, z up (as the file)")
+    lv = mcfg.get("lever_nhc_vertical")
+    mounting = Mounting(
+        lever_gnss=_triple(cfgpath, mcfg, "lever_gnss", (0, 0, 0)),
+        lever_nhc=_triple(cfgpath, mcfg, "lever_nhc", (0, 0, 0)),
+        lever_nhc_vertical=None if lv is None else _triple(cfgpath, mcfg,
+                                                           "lever_nhc_vertical", lv),
+        misalignment=tuple(x * DEG for x in _triple(cfgpath, mcfg, "misalignment_deg",
+                                                     (0, 0, 0))))  # type: ignore[arg-type]
+    msd = [float(x) for x in mcfg.get("misalignment_sd_deg", DEFAULT_MISALIGNMENT_SD_DEG)]
+    if len(msd) != 2:
+        raise DataError(cfgpath, "mounting.misalignment_sd_deg needs 2 numbers (pitch, "
+                        "azimuth)")
+    return Dataset(str(cfg.get("name", folder.name)), imu, gnss, truth, mounting,
+                   _profile(folder, pcfg, cfgpath), float(gcfg.get("velocity_window", 0.0)),
+                   notes, source, tuple(defaults), bool(mcfg.get("estimate", True)),
+                   (msd[0] * DEG, msd[1] * DEG))
+
+
+def read_generic(folder: Path | str) -> Dataset:
+    """A folder in the generic format (imu.csv, gnss.csv, optional truth.csv and
+    nav.toml)."""
+    return load(folder)
+
+
+# -- writing --------------------------------------------------------------------------
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, (list, tuple)):
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+    return repr(float(v))
+
+
+def toml_text(cfg: dict, comments: dict | None = None) -> str:
+    """A settings dict as TOML text (scalars first, then one table each)."""
+    comments = comments or {}
+    out = [f"{k} = {_toml_value(v)}" for k, v in cfg.items() if not isinstance(v, dict)]
+    for k, v in cfg.items():
+        if isinstance(v, dict):
+            out.append(f"\n[{k}]")
+            for kk, vv in v.items():
+                c = comments.get(f"{k}.{kk}")
+                if c:
+                    out.append(f"# {c}")
+                out.append(f"{kk} = {_toml_value(vv)}")
+    return "\n".join(out) + "\n"
+
+
+def profile_settings(p: ImuProfile) -> dict:
+    return {k: getattr(p, k) for k in ("name", "gyro_arw", "accel_vrw", "gyro_bias",
+                                       "accel_bias", "gyro_gm_sd", "gyro_gm_tau",
+                                       "accel_gm_sd", "accel_gm_tau", "gyro_scale",
+                                       "accel_scale", "gyro_vibration", "accel_vibration")}
 
 
 def write_generic(ds: Dataset, folder: Path | str) -> None:
-    """Write a Dataset in the generic format (the inverse of `read_generic`)."""
+    """Write a Dataset in the generic format (the inverse of `load`), its installation
+    and profile in nav.toml."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     np.savetxt(folder / "imu.csv", np.column_stack([ds.imu.t, ds.imu.w, ds.imu.f]),
@@ -251,229 +453,15 @@ def write_generic(ds: Dataset, folder: Path | str) -> None:
                                     np.degrees(tr.rpy)]),
                    delimiter=",", header=",".join(TRUTH_COLUMNS), comments="", fmt="%.11g")
     m = ds.mounting
-    (folder / "nav.json").write_text(json.dumps({
-        "lever_gnss": list(m.lever_gnss), "lever_nhc": list(m.lever_nhc),
-        "lever_nhc_vertical": None if m.lever_nhc_vertical is None else
-        list(m.lever_nhc_vertical),
-        "misalignment_deg": [float(x) for x in np.degrees(m.misalignment)],
-        "profile": ds.profile, "gnss_vel_window": ds.gnss_vel_window}, indent=1) + "\n")
-
-
-# -- drive_0708 (RTKLIB) ----------------------------------------------------------------
-
-GPS_EPOCH = _dt.datetime(1980, 1, 6, tzinfo=_dt.UTC)
-WEEK = 604800.0
-
-# IMU axes of drive_0708 -> body (x right, y forward, z up): the sensor's x points
-# backward, y right, z up (its repository: rpy [180, 0, 180] deg to forward-right-down).
-# Verified on the data: at standstill +1.01 g on z (gravity on the up axis); yaw rate
-# -gz matches the GNSS course rate (correlation at the fitted lag); forward acceleration
-# appears on -x and centripetal acceleration of right turns on +y (ncu.calibration).
-DRIVE_IMU_TO_BODY = np.array([[0.0, 1.0, 0.0],
-                              [-1.0, 0.0, 0.0],
-                              [0.0, 0.0, 1.0]])
-
-
-@dataclass(frozen=True)
-class DriveConfig:
-    """Installation of drive_0708 as the navigator uses it; every value is checked
-    against the data by `ncu.calibration` (see its functions and the nav report)."""
-
-    # IMU sample time = host arrival envelope of the IMU clock + this offset [s]: the
-    # yaw rate against the GNSS course rate (from positions) agrees to 5 ms with it,
-    # and the GNSS innovations are smallest there (ncu.calibration)
-    imu_time_offset: float = -0.245
-    # the .pos velocities are means over the 0.25 s epoch interval before each epoch
-    gnss_vel_window: float = 0.25
-    mounting: Mounting = Mounting(
-        # antenna 5 cm left of the IMU, same height (the repository: IMU [0, 0, -0.65],
-        # antenna [0, -0.05, -0.65] m forward-right-down from the system origin)
-        lever_gnss=(-0.05, 0.0, 0.0),
-        # ncu.calibration.mounting (4 Hz GNSS, whole drive; halves agree to 0.1 deg,
-        # 3 cm, 0.2 m): no lateral velocity 0.12 m ahead of and 0.86 m below the IMU, no
-        # vertical velocity 1.08 m ahead (the body's pitch centre); the vehicle's axis
-        # 6.78 deg up and 5.15 deg left of the IMU's y axis (the repository: 6.60 to
-        # 6.79 and 5.35 deg)
-        lever_nhc=(0.0, 0.12, -0.86),
-        lever_nhc_vertical=(0.0, 1.08, -0.86),
-        misalignment=(0.0, 6.78 * DEG, -5.15 * DEG))
-
-
-DRIVE_0708 = DriveConfig()
-
-
-def _gpst_seconds(stamp: str) -> float:
-    """'YYYY/MM/DD HH:MM:SS.sss' (GPST) -> seconds since the GPS epoch."""
-    d = _dt.datetime.strptime(stamp, "%Y/%m/%d %H:%M:%S.%f").replace(tzinfo=_dt.UTC)
-    return (d - GPS_EPOCH).total_seconds()
-
-
-def read_rtklib_pos(path: Path | str) -> tuple[np.ndarray, GnssData]:
-    """An RTKLIB solution file with velocities (lat/lon/height, sdn/sde/sdu, vn/ve/vu
-    and their sd). Returns (time since the GPS epoch [s], GnssData with t = the same)."""
-    path = Path(path)
-    rows, lines = [], []
-    with path.open() as fh:
-        for lineno, line in enumerate(fh, start=1):
-            if line.startswith("%") or not line.strip():
-                continue
-            parts = line.split()
-            if len(parts) not in (15, 16) and len(parts) < 21:
-                raise DataError(path, f"{len(parts)} fields, expected an RTKLIB llh solution "
-                                "(15 fields, or 21 and more with velocities)", lineno)
-            try:
-                t = _gpst_seconds(parts[0] + " " + parts[1])
-                vals = [float(x) for x in parts[2:21]]
-            except ValueError as err:
-                raise DataError(path, f"cannot parse: {err}", lineno) from None
-            if any(math.isnan(x) for x in vals[:3]):
-                raise DataError(path, "NaN position", lineno)
-            vals += [math.nan] * (19 - len(vals))
-            rows.append([t, *vals])
-            lines.append(lineno)
-    if not rows:
-        raise DataError(path, "no solution epochs")
-    a = np.array(rows)
-    _check_time(path, np.array(lines), a[:, 0])
-    # columns: t | lat lon h Q ns sdn sde sdu sdne sdeu sdun age ratio vn ve vu sdvn sdve sdvu
-    #            1   2   3 4 5  6   7   8   9    10   11   12  13    14 15 16 17   18   19
-    gnss = GnssData(a[:, 0], np.radians(a[:, 1]), np.radians(a[:, 2]), a[:, 3],
-                    a[:, [15, 14, 16]], a[:, [7, 6, 8]], a[:, [18, 17, 19]], a[:, 4].astype(int))
-    return a[:, 0], gnss
-
-
-def read_rtklib_tag(path: Path | str) -> tuple[float, np.ndarray]:
-    """RTKLIB time-tag file: 64-byte header (text, ending with the uint32 start tick),
-    uint32 start time (Unix-format seconds, GPST) + float64 fraction, then records of
-    (uint32 ms since start, uint32 file position after the write). Returns (start time
-    since the GPS epoch [s], records [K,2] as float)."""
-    path = Path(path)
-    raw = path.read_bytes()
-    if len(raw) < 76 or not raw.startswith(b"TIMETAG RTKLIB"):
-        raise DataError(path, "not an RTKLIB time-tag file (no 'TIMETAG RTKLIB' header)")
-    sec, frac = struct.unpack_from("<Id", raw, 64)
-    start = sec + frac - (GPS_EPOCH - _dt.datetime(1970, 1, 1, tzinfo=_dt.UTC)).total_seconds()
-    body = raw[76:]
-    if len(body) % 8:
-        raise DataError(path, f"truncated record at byte {76 + len(body) // 8 * 8}")
-    rec = np.frombuffer(body, dtype="<u4").reshape(-1, 2).astype(float)
-    if len(rec) < 2 or np.any(np.diff(rec[:, 0]) < 0):
-        raise DataError(path, "time tags missing or not increasing")
-    return start, rec
-
-
-def imu_clock_fit(tick_s: np.ndarray, row_end: np.ndarray, tags: np.ndarray,
-                  block: float = 10.0) -> tuple[float, float, np.ndarray]:
-    """Map the IMU's own clock to the logger's clock with the time tags.
-
-    tick_s: IMU tick of each row [s, from the first row]; row_end: byte position after
-    each row in the logged file; tags: (ms since the log start, byte position). A row
-    is complete at the first tag whose position reaches its end: that is its arrival
-    time, the sample time plus a transport delay that is never negative. The lower
-    envelope of arrival - tick (minimum per `block` seconds, least squares line through
-    the minima) gives arrival_min = offset + (1 + drift) tick. Returns (offset [s],
-    drift [-], arrival [s] per row)."""
-    k = np.searchsorted(tags[:, 1], row_end, side="left")
-    k = np.minimum(k, len(tags) - 1)
-    arrival = tags[k, 0] / 1000.0
-    d = arrival - tick_s
-    blk = np.floor(tick_s / block).astype(int)
-    order = np.lexsort((d, blk))
-    first = np.r_[True, np.diff(blk[order]) != 0]
-    sel = order[first]                                # per block, the smallest delay
-    slope, offset = np.polyfit(tick_s[sel], d[sel], 1)
-    return float(offset), float(slope), arrival
-
-
-def _read_imu_rows(path: Path) -> tuple[np.ndarray, np.ndarray]:
-    """Rows of the drive's IMU CSV (ax, ay, az [g], gx, gy, gz [deg/s], tick [ms]),
-    header optional; returns (values [N,7], byte length of each line as written)."""
-    raw = path.read_bytes()
-    lines = raw.split(b"\n")
-    if lines and lines[-1] == b"":
-        lines = lines[:-1]
-    vals, lens = [], []
-    for i, ln in enumerate(lines, start=1):
-        s = ln.decode("ascii", "replace").strip()
-        if not s:
-            lens.append(len(ln) + 1)
-            continue
-        parts = s.split(",")
-        try:
-            row = [float(x) for x in parts]
-        except ValueError:
-            if i == 1:                              # a header line
-                lens.append(len(ln) + 1)
-                continue
-            raise DataError(path, f"cannot parse '{s[:60]}'", i) from None
-        if len(row) != 7:
-            raise DataError(path, f"{len(row)} fields, expected 7 (ax, ay, az, gx, gy, gz, "
-                            "tick)", i)
-        if any(math.isnan(x) for x in row):
-            raise DataError(path, "NaN sample", i)
-        vals.append(row)
-        lens.append(len(ln) + 1)
-    if not vals:
-        raise DataError(path, "no IMU samples")
-    a = np.array(vals)
-    bad = np.nonzero(np.diff(a[:, 6]) <= 0)[0]
-    if len(bad):
-        raise DataError(path, "IMU tick is not increasing", int(bad[0]) + 2)
-    return a, np.array(lens)
-
-
-def read_drive_0708(folder: Path | str, config: DriveConfig = DRIVE_0708) -> Dataset:
-    """The native files of drive_0708: imu_*.csv (+ .tag) and gnss_*_sf.pos (or any
-    gnss_*.pos). IMU sample times come from the IMU's own tick mapped to GPST with the
-    time tags (`imu_clock_fit`) plus `config.imu_time_offset`; axes are permuted to the
-    body frame, units converted to SI."""
-    folder = Path(folder)
-    imus = sorted(p for p in folder.glob("imu_*.csv"))
-    poss = sorted(folder.glob("gnss_*_sf.pos")) or sorted(folder.glob("gnss_*.pos"))
-    if not imus or not poss:
-        raise DataError(folder, "not a data set: expected imu.csv and gnss.csv (generic "
-                        "format) or imu_*.csv + imu_*.csv.tag + gnss_*.pos (drive_0708)")
-    imu_path, pos_path = imus[0], poss[0]
-    tag_path = imu_path.with_name(imu_path.name + ".tag")
-    if not tag_path.is_file():
-        raise DataError(tag_path, "time-tag file missing (needed for the IMU sample times)")
-    a, lens = _read_imu_rows(imu_path)
-    start, tags = read_rtklib_tag(tag_path)
-    ends_lf = np.cumsum(lens)
-    n_lines = len(lens)
-    # the logger wrote CRLF lines if the last tag points one byte per line past the file
-    if tags[-1, 1] == ends_lf[-1] + n_lines:
-        ends = ends_lf + np.arange(1, n_lines + 1)
-    elif tags[-1, 1] == ends_lf[-1]:
-        ends = ends_lf
-    else:
-        raise DataError(tag_path, f"last tag at byte {int(tags[-1, 1])} does not match the "
-                        f"IMU file ({int(ends_lf[-1])} bytes, {n_lines} lines)")
-    data_rows = np.ones(n_lines, dtype=bool)
-    if len(a) != n_lines:                           # a header line: not a sample
-        data_rows[0] = False
-    row_end = ends[data_rows]
-    tick = (a[:, 6] - a[0, 6]) / 1000.0
-    offset, drift, _ = imu_clock_fit(tick, row_end, tags)
-    t_abs = start + offset + tick * (1.0 + drift) + config.imu_time_offset
-    week = math.floor(t_abs[0] / WEEK)
-    t0 = week * WEEK
-    gyro, accel = to_si(a[:, 3:6], a[:, 0:3], gyro_unit="deg/s", accel_unit="g")
-    gyro, accel = gyro @ DRIVE_IMU_TO_BODY.T, accel @ DRIVE_IMU_TO_BODY.T
-    imu = ImuData(t_abs - t0, gyro, accel)
-    _, gnss = read_rtklib_pos(pos_path)
-    gnss = replace(gnss, t=gnss.t - t0)
-    notes = {"imu_clock_offset_s": offset, "imu_clock_drift_ppm": drift * 1e6,
-             "gps_week": week, "files": [imu_path.name, tag_path.name, pos_path.name]}
-    return Dataset(folder.name, imu, gnss, None, config.mounting, "icm45686",
-                   config.gnss_vel_window, notes)
-
-
-def load(folder: Path | str) -> Dataset:
-    """A data folder in the generic format or the drive_0708 native format."""
-    folder = Path(folder)
-    if not folder.is_dir():
-        raise DataError(folder, "not a folder")
-    if (folder / "imu.csv").exists() or (folder / "gnss.csv").exists():
-        return read_generic(folder)
-    return read_drive_0708(folder)
+    mount: dict = {"lever_gnss": list(m.lever_gnss), "lever_nhc": list(m.lever_nhc),
+                   "misalignment_deg": [math.degrees(x) for x in m.misalignment],
+                   "estimate": ds.estimate_mounting,
+                   "misalignment_sd_deg": [math.degrees(x) for x in ds.mounting_sd]}
+    if m.lever_nhc_vertical is not None:
+        mount["lever_nhc_vertical"] = list(m.lever_nhc_vertical)
+    prof = {"name": ds.profile} if isinstance(ds.profile, str) else \
+        profile_settings(ds.profile)
+    cfg = {"name": ds.name, "imu": {"time_offset": 0.0},
+           "gnss": {"velocity_window": ds.gnss_vel_window}, "mounting": mount,
+           "profile": prof}
+    (folder / CONFIG_NAME).write_text(toml_text(cfg))

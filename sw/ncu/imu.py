@@ -1,4 +1,4 @@
-"""Inertial sensor models: error profiles (tactical grade, MEMS, the drive_0708 IMU),
+"""Inertial sensor models: error profiles (tactical grade, MEMS, a conservative generic MEMS),
 unit conversion and bias / scale-factor correction before mechanization (thesis §2.2,
 §3.4.1), and the error generator used by the simulator.
 
@@ -71,28 +71,44 @@ MEMS = ImuProfile(
     accel_gm_sd=500 * MICRO_G, accel_gm_tau=300.0,
     gyro_scale=1000 * PPM, accel_scale=1000 * PPM)
 
-# The TDK ICM-45686 of drive_0708, as the filter sees it on the car. The datasheet
-# densities (gyro 0.0038 deg/s/√Hz, accelerometer 70 ug/√Hz, as the data's own
-# repository configures them) are far below what the car does to it: at standstill
-# with the engine running the 1 s means of the gyro scatter by 0.03 deg/s (0.03
-# deg/√s, 5e-4 rad/√s) and at speed the pitch gyro's 2 s means by ~0.3 deg/s (sample sd
-# 9-14 deg/s of aliased vibration). The values below keep the filter honest on the
-# drive: the 1 Hz GNSS innovations stay inside their covariance (mean normalised
-# innovation squared 1.7 for 6 dof: conservative while aided) and the outage errors
-# follow the filter's 1-sigma (ncu.calibration.innovation_consistency, the
-# position_error figure); the attitude noise also scales with the measured vibration.
-ICM45686 = ImuProfile(
-    name="icm45686",
-    gyro_arw=5e-4, accel_vrw=0.03,
-    gyro_bias=0.2 * DEG, accel_bias=30000 * MICRO_G,
-    gyro_gm_sd=5e-4, gyro_gm_tau=600.0,
-    accel_gm_sd=2000 * MICRO_G, accel_gm_tau=600.0,
-    gyro_vibration=0.3)
+# The default for data that states no profile: a conservative consumer / automotive
+# MEMS unit in a car (datasheet-class densities raised for an uncalibrated part, turn-on
+# biases of half a degree per second and 50 mg, and the measured sample-to-sample
+# spread of every sensor treated as white noise: vibration aliased into the output
+# band integrates like white noise, factor 1). Conservative: a filter with it trusts
+# the IMU less than a measured profile would (`ncu allan` derives one from a standstill).
+GENERIC_MEMS = ImuProfile(
+    name="mems-generic",
+    gyro_arw=0.01 * DEG_PER_S_PER_SQRT_HZ, accel_vrw=300 * MICRO_G_PER_SQRT_HZ,
+    gyro_bias=0.5 * DEG, accel_bias=50000 * MICRO_G,
+    gyro_gm_sd=0.01 * DEG, gyro_gm_tau=300.0,
+    accel_gm_sd=2000 * MICRO_G, accel_gm_tau=300.0,
+    gyro_scale=0.01, accel_scale=0.01,
+    gyro_vibration=1.0, accel_vibration=1.0)
 
-PROFILES = {p.name: p for p in (TACTICAL, MEMS, ICM45686)}
+PROFILES = {p.name: p for p in (TACTICAL, MEMS, GENERIC_MEMS)}
 
 
-def to_si(gyro, accel, *, gyro_unit: str = "rad/s", accel_unit: str = "m/s^2"):
+def profile_from_dict(values: dict) -> ImuProfile:
+    """An ImuProfile from a settings table (SI units; `name` and the eight noise and
+    bias figures required, scale factors and vibration factors optional)."""
+    fields = set(ImuProfile.__dataclass_fields__)
+    unknown = set(values) - fields
+    if unknown:
+        raise ValueError(f"unknown profile keys {', '.join(sorted(unknown))}")
+    prof = ImuProfile(**{k: (v if k == "name" else float(v)) for k, v in values.items()})
+    for k in fields - {"name"}:
+        x = getattr(prof, k)
+        if not (x >= 0.0 and np.isfinite(x)):
+            raise ValueError(f"{k} = {x}: must be finite and >= 0")
+    for k in ("gyro_gm_tau", "accel_gm_tau"):
+        if getattr(prof, k) <= 0.0:
+            raise ValueError(f"{k} must be > 0")
+    return prof
+
+
+def to_si(gyro, accel, *, gyro_unit: str = "rad/s", accel_unit: str = "m/s^2"
+          ) -> tuple[np.ndarray, np.ndarray]:
     """Unit conversion before mechanization: gyro in rad/s or deg/s, accelerometer in
     m/s^2 or g (standard gravity) -> (rad/s, m/s^2)."""
     gk = {"rad/s": 1.0, "deg/s": DEG}[gyro_unit]

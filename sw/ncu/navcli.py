@@ -1,14 +1,20 @@
-"""`ncu nav`: a navigation run on a built-in scenario or a data folder (DESIGN.md §5),
-and `ncu nav-check`: the installation checks of a data folder (ncu.calibration).
+"""`ncu nav`: a navigation run on a built-in scenario or a data folder (DESIGN.md §5);
+`ncu eval`: the evaluation protocol (parameters from the first part of the data only,
+outage series and a Monte-Carlo over outage starts in the rest, causal and smoothed,
+NEES); `ncu allan`: an IMU error profile from the data's standstills; `ncu nav-check`:
+the installation checks of a data folder on the data before a time limit.
 
     ncu nav (--scenario NAME | --data DIR) [--outage T0:LEN]... [--outage-series LEN]
-            [--gnss-rate HZ] [--precision float32|float64] [--denoise] [--out DIR]
+            [--gnss-rate HZ] [--precision float32|float64] [--denoise] [--smooth]
+            [--config FILE] [--set TABLE.KEY=VALUE]... [--out DIR]
 
-writes DIR/solution.csv, PNG figures and DIR/summary.json and prints the summary.
+writes DIR/solution.csv (with the 1-sigma columns), track.kml, track.gpx, PNG figures and
+DIR/summary.json and prints the summary, including every default the data set took.
 """
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from dataclasses import replace
@@ -47,7 +53,7 @@ def _series(text: str) -> tuple[float, float, float | None, float]:
 
 
 def _levels(text: str) -> dict:
-    from ncu.navigate import CHANNELS, THESIS_LEVELS
+    from ncu.nav import CHANNELS, THESIS_LEVELS
 
     levels = dict(THESIS_LEVELS)
     for item in filter(None, text.split(",")):
@@ -62,85 +68,176 @@ def _levels(text: str) -> dict:
     return levels
 
 
-def load_dataset(args):
+def load_dataset(args: argparse.Namespace):
+    """(Dataset, default outages) of --scenario or --data (with --config and --set)."""
     from ncu import data, simulate
 
-    if args.scenario:
+    if getattr(args, "scenario", None):
         return simulate.SCENARIOS[args.scenario](), simulate.SCENARIO_OUTAGES.get(
             args.scenario, [])
-    folder = Path(args.data)
+    settings: dict = {}
     try:
-        return data.load(folder), []
+        for text in getattr(args, "set", None) or []:
+            settings = data.merge_settings(settings, data.parse_override(text))
+        return data.load(Path(args.data), settings or None,
+                         getattr(args, "config", None)), []
+    except ValueError as err:
+        raise UserError(str(err)) from None
     except data.DataError as err:
         raise UserError(str(err)) from None
 
 
-def _nav(args) -> int:
+def _config(args: argparse.Namespace):
+    from ncu import nav
+
+    cfg = nav.NavConfig(precision=args.precision, constraints=not args.no_constraints,
+                        gate=not args.no_gate)
+    if args.no_mounting_estimate:
+        cfg = replace(cfg, estimate_mounting=False)
+    if args.profile:
+        from ncu.imu import PROFILES
+
+        if args.profile not in PROFILES:
+            raise UserError(f"--profile {args.profile!r}: one of {', '.join(PROFILES)} (or "
+                            "[profile] in nav.toml)")
+        cfg = replace(cfg, profile=args.profile)
+    if args.denoise:
+        cfg = replace(cfg, denoise=nav.Denoise(levels=_levels(args.denoise_levels or ""),
+                                               model=args.denoise_model))
+    return cfg
+
+
+def _nav(args: argparse.Namespace) -> int:
     import numpy as np
 
-    from ncu import navigate, plots
+    from ncu import nav, plots
 
     ds, default_outages = load_dataset(args)
     outages = [_outage(x) for x in args.outage or []]
     span = float(ds.gnss.t[-1] - ds.gnss.t[0])
     for text in args.outage_series or []:
         ln, t0, period, margin = _series(text)
-        outages += navigate.outage_series(ln, start=t0, period=period, end_margin=margin,
-                                          span=span)
+        outages += nav.outage_series(ln, start=t0, period=period, end_margin=margin,
+                                     span=span)
     if not args.outage and not args.outage_series:
         outages = list(default_outages)
     outages.sort()
     for (a, la), (b, _) in zip(outages, outages[1:], strict=False):
         if b < a + la:
-            raise UserError(f"outages overlap: {a}:{la} and {b}")
+            raise UserError(f"outages overlap: {a:g}:{la:g} and {b:g}")
     if args.gnss_rate is not None and args.gnss_rate <= 0:
         raise UserError("--gnss-rate must be positive")
-    cfg = navigate.NavConfig(precision=args.precision, constraints=not args.no_constraints,
-                             gate=not args.no_gate)
-    if args.denoise:
-        cfg = replace(cfg, denoise=navigate.Denoise(levels=_levels(args.denoise_levels or ""),
-                                                     model=args.denoise_model))
+    cfg = replace(_config(args), smooth=args.smooth)
     progress = args.progress or sys.stderr.isatty()
     try:
-        res = navigate.run(ds, cfg, outages, gnss_rate=args.gnss_rate, progress=progress)
+        res = nav.run(ds, cfg, outages, gnss_rate=args.gnss_rate, progress=progress)
     except ValueError as err:
         raise UserError(f"{ds.name}: {err}") from None
-    summary = navigate.summarize(res, ds, outages)
+    summary = nav.summarize(res, ds, outages)
     if args.compare_precision:
         other = "float64" if args.precision == "float32" else "float32"
-        res2 = navigate.run(ds, replace(cfg, precision=other), outages,
-                            gnss_rate=args.gnss_rate)
-        summary["precision_difference"] = navigate.precision_difference(res, res2)
+        res2 = nav.run(ds, replace(cfg, precision=other, smooth=False), outages,
+                       gnss_rate=args.gnss_rate)
+        summary["precision_difference"] = nav.precision_difference(res, res2)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    navigate.write_solution(res, out / "solution.csv")
-    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    nav.write_solution(res, out / "solution.csv")
+    files = ["solution.csv"]
+    if res.smoothed is not None:
+        nav.write_solution(res, out / "solution_smoothed.csv", smoothed=True)
+        files.append("solution_smoothed.csv")
+    files += [p.name for p in nav.write_tracks(res, ds, out)]
     if not args.no_plots:
-        summary_figs = plots.all_figures(res, ds, summary, out, cfg.denoise is not None)
-        summary["figures"] = [p.name for p in summary_figs]
-        (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
-    print(navigate.format_summary(summary))
-    print(f"wrote {out}/summary.json, solution.csv"
-          + ("" if args.no_plots else " and " + ", ".join(summary["figures"])))
+        figs = plots.all_figures(res, ds, summary, out, cfg.denoise is not None)
+        summary["figures"] = [p.name for p in figs]
+        files += summary["figures"]
+    (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
+    print(nav.format_summary(summary))
+    print(f"wrote {out}/summary.json, " + ", ".join(files))
     return 0 if np.isfinite(res.lat).all() else 1
 
 
-def _check(args) -> int:
-    from ncu import calibration
+def _eval(args: argparse.Namespace) -> int:
+    from ncu import nav
 
     ds, _ = load_dataset(args)
-    report = {"imu_axes": calibration.imu_axes(ds),
-              "imu_time_offset_residual": calibration.imu_time_offset(ds),
-              "gnss_velocity_delay_s": calibration.gnss_velocity_delay(ds),
-              "mounting": calibration.mounting(ds),
+    try:
+        lengths = tuple(float(x) for x in args.lengths.split(","))
+    except ValueError:
+        raise UserError(f"--lengths {args.lengths!r}: e.g. 15,20") from None
+    if not 0.1 <= args.split <= 0.9:
+        raise UserError("--split: a fraction of the data between 0.1 and 0.9")
+    plan = nav.EvalPlan(lengths=lengths, split=args.split, mc_step=args.mc_step,
+                        gnss_rate=args.gnss_rate, smooth=not args.no_smooth,
+                        calibrate=not args.no_calibrate)
+    try:
+        rep = nav.evaluate(ds, _config(args), plan)
+    except ValueError as err:
+        raise UserError(f"{ds.name}: {err}") from None
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    (out / "eval.json").write_text(json.dumps(rep, indent=1) + "\n")
+    print(nav.format_eval(rep))
+    print(f"wrote {out}/eval.json")
+    return 0
+
+
+def _allan(args: argparse.Namespace) -> int:
+    from ncu import allan, data
+
+    ds, _ = load_dataset(args)
+    t0 = float(ds.gnss.t[0])
+    until = None if args.until is None else t0 + args.until
+    try:
+        prof, rep = allan.profile_from_standstills(ds, until, name=args.name,
+                                                   min_length=args.min_length)
+    except ValueError as err:
+        raise UserError(f"{ds.name}: {err}") from None
+    prof = replace(prof, gyro_vibration=args.gyro_vibration,
+                   accel_vibration=args.accel_vibration)
+    rep["profile"] = data.profile_settings(prof)
+    text = data.toml_text({"profile": data.profile_settings(prof)})
+    if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(
+            f"# ncu allan --data {args.data}: from the standstills "
+            + ", ".join(f"{a:.1f}+{ln:.1f} s" for a, ln in rep["segments"]) + "\n" + text)
+    for ch in ("gyro", "accel"):
+        for i, a in enumerate(rep[ch]["axes"]):
+            print(f"{ch} {'xyz'[i]}: random walk {a['random_walk']:.3g}, bias instability "
+                  f"{a['bias_instability']:.3g} at tau {a['floor_tau_s']:.1f} s"
+                  + ("" if a["floor_reached"] else " (floor not reached: upper bound)"))
+    print(text, end="")
+    if args.out:
+        print(f"wrote {args.out}")
+    return 0
+
+
+def _check(args: argparse.Namespace) -> int:
+    import math
+
+    from ncu import calibration
+    from ncu.nav.evaluate import truncate
+
+    ds, _ = load_dataset(args)
+    t0 = float(ds.gnss.t[0])
+    span = float(ds.gnss.t[-1] - t0)
+    until = 0.5 * span if args.until is None else args.until
+    if not 0 < until <= span:
+        raise UserError(f"--until {until:g}: between 0 and {span:.1f} s (the GNSS span)")
+    head = truncate(ds, t0 + until)
+    report = {"window_s": [0.0, until],
+              "imu_axes": calibration.imu_axes(head),
+              "imu_time_offset_residual": calibration.imu_time_offset(head),
+              "gnss_velocity_delay_s": calibration.gnss_velocity_delay(head),
+              "mounting": calibration.mounting(head),
               "mounting_used": {
-                  "misalignment_deg": [float(x) * 180 / 3.141592653589793
-                                       for x in ds.mounting.misalignment],
+                  "misalignment_deg": [math.degrees(x) for x in ds.mounting.misalignment],
                   "lever_nhc_m": list(ds.mounting.lever_nhc),
                   "lever_nhc_vertical_m": ds.mounting.lever_nhc_vertical,
                   "lever_gnss_m": list(ds.mounting.lever_gnss),
                   "gnss_vel_window_s": ds.gnss_vel_window},
-              "innovations_1hz": calibration.innovation_consistency(ds, 1.0,
+              "innovations_1hz": calibration.innovation_consistency(head, 1.0,
                                                                     constraints=False)}
     text = json.dumps(report, indent=1)
     if args.out:
@@ -150,30 +247,27 @@ def _check(args) -> int:
     return 0
 
 
-def _add_source(p) -> None:
+def _add_source(p: argparse.ArgumentParser, scenario: bool = True) -> None:
     from ncu.simulate import SCENARIOS
 
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--scenario", choices=sorted(SCENARIOS),
-                     help="built-in simulated drive (kingston: the thesis setting)")
+    if scenario:
+        src.add_argument("--scenario", choices=sorted(SCENARIOS),
+                         help="built-in simulated drive (kingston: the thesis setting)")
     src.add_argument("--data", metavar="DIR",
-                     help="data folder: generic CSV (imu.csv, gnss.csv, truth.csv) or the "
-                     "native drive_0708 files")
+                     help="data folder: a nav.toml naming its files, or the generic CSV "
+                     "(imu.csv, gnss.csv, truth.csv) without one (docs/navigation.md)")
+    p.add_argument("--config", metavar="FILE", help="settings file instead of DIR/nav.toml")
+    p.add_argument("--set", action="append", metavar="TABLE.KEY=VALUE",
+                   help="override a nav.toml value (TOML syntax), e.g. imu.time_offset=-0.1")
 
 
-def register(sub) -> None:
-    p = sub.add_parser("nav", help="GNSS/INS navigation run: solution, figures, summary",
-                       description="GNSS/INS navigation with the 15-state closed-loop "
-                       "Kalman filter (DESIGN.md §5). Outage times are seconds after the "
-                       "first GNSS epoch.")
-    _add_source(p)
-    p.add_argument("--outage", action="append", metavar="T0:LEN",
-                   help="withhold GNSS for LEN s from T0 (repeatable)")
-    p.add_argument("--outage-series", action="append", metavar="LEN[:T0[:PERIOD[:MARGIN]]]",
-                   help="outages of LEN s from T0 (40) every PERIOD (3 LEN) s, none in the "
-                   "last MARGIN (30) s")
+def _add_filter(p: argparse.ArgumentParser) -> None:
     p.add_argument("--gnss-rate", type=float, metavar="HZ", help="thin the GNSS to this rate")
     p.add_argument("--precision", choices=["float64", "float32"], default="float64")
+    p.add_argument("--profile", help="IMU profile name instead of the data set's")
+    p.add_argument("--no-mounting-estimate", action="store_true",
+                   help="keep the mounting fixed (no online pitch/azimuth states)")
     p.add_argument("--denoise", action="store_true", help="wavelet de-noising of the IMU")
     p.add_argument("--denoise-model", choices=["float", "fixed"], default="float",
                    help="float reference or the bit-true model of dwt_db5_pipeline")
@@ -183,6 +277,23 @@ def register(sub) -> None:
     p.add_argument("--no-constraints", action="store_true",
                    help="the plain thesis filter: no NHC / ZUPT pseudo-measurements")
     p.add_argument("--no-gate", action="store_true", help="no GNSS innovation test")
+
+
+def register(sub) -> None:
+    p = sub.add_parser("nav", help="GNSS/INS navigation run: solution, figures, summary",
+                       description="GNSS/INS navigation with the closed-loop Kalman filter "
+                       "(DESIGN.md §5). Outage times are seconds after the first GNSS "
+                       "epoch.")
+    _add_source(p)
+    p.add_argument("--outage", action="append", metavar="T0:LEN",
+                   help="withhold GNSS for LEN s from T0 (repeatable)")
+    p.add_argument("--outage-series", action="append", metavar="LEN[:T0[:PERIOD[:MARGIN]]]",
+                   help="outages of LEN s from T0 (40) every PERIOD (3 LEN) s, none in the "
+                   "last MARGIN (30) s")
+    _add_filter(p)
+    p.add_argument("--smooth", action="store_true",
+                   help="also the RTS smoother (post-processing): summary 'smoothed', "
+                   "solution_smoothed.csv")
     p.add_argument("--compare-precision", action="store_true",
                    help="also run the other precision and report the position difference")
     p.add_argument("--out", default=str(DEFAULT_OUT), metavar="DIR")
@@ -191,8 +302,45 @@ def register(sub) -> None:
                    help="progress bar on stderr (default: only on a terminal)")
     p.set_defaults(func=_nav)
 
+    p = sub.add_parser("eval", help="evaluation protocol: parameters from the first part, "
+                       "outages (series + Monte-Carlo over starts) in the rest",
+                       description="Every parameter the run uses is estimated from the "
+                       "data before the split (IMU time shift, mounting) or taken from the "
+                       "data set's settings; outages of each length in the rest: the "
+                       "series every 3 L and a Monte-Carlo over start times; causal filter "
+                       "and RTS smoother; NEES of position and velocity.")
+    _add_source(p, scenario=False)
+    _add_filter(p)
+    p.set_defaults(gnss_rate=1.0)
+    p.add_argument("--lengths", default="15,20", help="outage lengths [s] (default 15,20)")
+    p.add_argument("--split", type=float, default=0.5,
+                   help="fraction of the data for the parameters (default 0.5)")
+    p.add_argument("--mc-step", type=float, default=5.0, help="Monte-Carlo start step [s]")
+    p.add_argument("--no-smooth", action="store_true", help="skip the smoother")
+    p.add_argument("--no-calibrate", action="store_true",
+                   help="take time offset and mounting from the settings as they are")
+    p.add_argument("--out", default="out/eval", metavar="DIR")
+    p.set_defaults(func=_eval)
+
+    p = sub.add_parser("allan", help="IMU error profile from the Allan deviation of the "
+                       "data's standstills")
+    _add_source(p, scenario=False)
+    p.add_argument("--until", type=float, metavar="S",
+                   help="only standstills before S seconds after the first GNSS epoch")
+    p.add_argument("--min-length", type=float, default=5.0, help="shortest standstill [s]")
+    p.add_argument("--name", default="allan", help="profile name")
+    p.add_argument("--gyro-vibration", type=float, default=1.0,
+                   help="white noise per unit of measured gyro spread (default 1)")
+    p.add_argument("--accel-vibration", type=float, default=1.0,
+                   help="the same for the accelerometers (default 1)")
+    p.add_argument("--out", metavar="FILE", help="write the [profile] table (TOML)")
+    p.set_defaults(func=_allan)
+
     p = sub.add_parser("nav-check", help="check IMU axes, time offset and mounting "
-                       "against a data set")
+                       "against a data set, on the data before a time limit")
     _add_source(p)
+    p.add_argument("--until", type=float, metavar="S",
+                   help="use the data up to S s after the first GNSS epoch only (default: "
+                   "the first half; never the evaluated outages)")
     p.add_argument("--out", metavar="DIR", help="also write DIR/check.json")
     p.set_defaults(func=_check)

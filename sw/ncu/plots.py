@@ -14,7 +14,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from scipy.signal import welch  # noqa: E402
 
-from ncu import earth, navigate  # noqa: E402
+from ncu import earth  # noqa: E402
+from ncu import nav as navigate  # noqa: E402
 from ncu.data import Dataset  # noqa: E402
 
 OUTAGE_COLOR = "#d62728"

@@ -151,13 +151,20 @@ def ideal_imu(traj: Trajectory, kin, oversample: int):
 def simulate(segments: list[Segment], *, name: str, lat0: float, lon0: float, h0: float,
              speed0: float, azimuth0: float, imu_rate: float, profile: ImuProfile,
              gnss: GnssNoise, seed: int, oversample: int = 8,
-             lever_gnss=(0.0, 0.0, 0.0)) -> Dataset:
+             lever_gnss=(0.0, 0.0, 0.0), misalignment=(0.0, 0.0, 0.0),
+             mounting_known: bool = False) -> Dataset:
     """A complete simulated data set (IMU with errors, noisy GNSS, truth at the IMU
-    rate). The GNSS antenna sits at `lever_gnss` (body frame) from the IMU."""
+    rate). The GNSS antenna sits at `lever_gnss` (body frame) from the IMU. The IMU is
+    mounted with `misalignment` (roll, pitch, azimuth [rad] of the vehicle frame in the
+    IMU's axes, as `Mounting.misalignment`): its samples are the vehicle's rotated by
+    C(misalignment). The data set states it only with `mounting_known` (else zero, to
+    be estimated online; the truth is in notes["misalignment_deg"])."""
     rng = np.random.default_rng(seed)
     traj, kin = trajectory(segments, lat0=lat0, lon0=lon0, h0=h0, speed0=speed0,
                            azimuth0=azimuth0, rate=imu_rate, oversample=oversample)
     w, f = ideal_imu(traj, kin, oversample)
+    c_vb = attitude.dcm_from_euler(*misalignment)        # vehicle -> IMU axes
+    w, f = w @ c_vb.T, f @ c_vb.T
     coarse = slice(oversample, None, oversample)
     t_imu = traj.t[coarse]
     w_m, f_m, errs = add_errors(w, f, imu_rate, profile, rng)
@@ -166,8 +173,8 @@ def simulate(segments: list[Segment], *, name: str, lat0: float, lon0: float, h0
     # GNSS at its rate, from t = 0, antenna position
     step = int(round(imu_rate * oversample / gnss.rate))
     k = np.arange(0, len(traj.t), step)
-    c_bl = attitude.dcm_from_euler(*traj.rpy[k].T)
-    arm = c_bl @ np.asarray(lever_gnss, dtype=float)
+    c_vl = attitude.dcm_from_euler(*traj.rpy[k].T)
+    arm = c_vl @ (c_vb.T @ np.asarray(lever_gnss, dtype=float))
     m, n = earth.radii(traj.lat[k])
     e_n = rng.normal(0.0, 1.0, (len(k), 3)) * [gnss.sd_horizontal, gnss.sd_horizontal,
                                                gnss.sd_vertical]
@@ -180,9 +187,12 @@ def simulate(segments: list[Segment], *, name: str, lat0: float, lon0: float, h0
     g = GnssData(traj.t[k], lat, lon, h, vel, sd_pos, sd_vel, np.zeros(len(k), dtype=int))
     notes = {"seed": seed, "profile": profile.name,
              "gyro_bias_deg_h": (errs.gyro_bias / (DEG / 3600)).tolist(),
-             "accel_bias_mg": (errs.accel_bias / 9.80665e-3).tolist()}
+             "accel_bias_mg": (errs.accel_bias / 9.80665e-3).tolist(),
+             "misalignment_deg": np.degrees(misalignment).tolist()}
+    mis = tuple(float(x) for x in misalignment) if mounting_known else (0.0, 0.0, 0.0)
     return Dataset(name, ImuData(t_imu, w_m, f_m), g, truth,
-                   Mounting(lever_gnss=tuple(lever_gnss)), profile.name, notes=notes)
+                   Mounting(lever_gnss=tuple(lever_gnss), misalignment=mis), profile.name,
+                   notes=notes, source="simulation", estimate_mounting=not mounting_known)
 
 
 # -- scenarios --------------------------------------------------------------------------
@@ -204,7 +214,7 @@ def kingston(profile: ImuProfile = TACTICAL, seed: int = 2008) -> Dataset:
     lat, lon, h = KINGSTON
     return simulate(kingston_segments(), name=f"kingston ({profile.name})", lat0=lat,
                     lon0=lon, h0=h, speed0=15.0, azimuth0=0.0, imu_rate=75.0,
-                    profile=profile, gnss=GnssNoise(), seed=seed)
+                    profile=profile, gnss=GnssNoise(), seed=seed, mounting_known=True)
 
 
 SCENARIOS = {
