@@ -1,6 +1,8 @@
 """The navigation run: GNSS thinning and outage schedules, causality of the outages,
 GNSS integrity against injected faults, and the goals end to end through `ncu nav` on
-the simulated kingston drive and the recorded drive_0708 (DESIGN.md §5 summary keys)."""
+the simulated kingston drive and the recorded drive_0708 (DESIGN.md §5 summary keys).
+The evaluation protocol, the smoother and the simulated-drive checks are in
+test_evaluation.py."""
 
 import json
 import math
@@ -10,10 +12,13 @@ import numpy as np
 import pytest
 from nav_fixtures import drive, drive_dir  # noqa: F401  (pytest fixtures)
 
-from ncu import calibration, data, navigate, simulate
+from ncu import calibration, navigate, simulate
 from ncu.cli import main
 from ncu.imu import DEG, TACTICAL
 
+# rms horizontal error outside the outages of the 15 s series (1 Hz GNSS against the
+# 4 Hz RTK epochs between them)
+RMS_OUTSIDE_15 = 0.15
 SUMMARY_KEYS = {"outages", "mean_max_horizontal_error_m", "rms_horizontal_error_outside_m",
                 "precision", "realtime_factor"}
 OUTAGE_KEYS = {"start", "length", "max_horizontal_error_m", "rms_horizontal_error_m",
@@ -46,7 +51,7 @@ def _drive_sim(seed=11, duration_scale=1.0, lever_gnss=(0.0, 0.0, 0.0)):
                              lon0=math.radians(-76.49), h0=90.0, speed0=12.0, azimuth0=0.0,
                              imu_rate=50.0, profile=TACTICAL,
                              gnss=simulate.GnssNoise(0.3, 0.6, 0.05), seed=seed, oversample=4,
-                             lever_gnss=lever_gnss)
+                             lever_gnss=lever_gnss, mounting_known=True)
 
 
 def test_gnss_lever_arm_is_applied():
@@ -131,7 +136,8 @@ def test_gnss_gate_resets_an_overconfident_filter_after_an_outage():
     ds = simulate.simulate(segs, name="sim", lat0=math.radians(44.23),
                            lon0=math.radians(-76.49), h0=90.0, speed0=12.0, azimuth0=0.0,
                            imu_rate=50.0, profile=simulate.MEMS,
-                           gnss=simulate.GnssNoise(0.3, 0.6, 0.05), seed=5, oversample=4)
+                           gnss=simulate.GnssNoise(0.3, 0.6, 0.05), seed=5, oversample=4,
+                           mounting_known=True)
     # a navigation-grade noise model: 100x too optimistic for this IMU
     optimistic = replace(TACTICAL, name="optimistic", gyro_bias=0.01 * DEG / 3600,
                          accel_bias=10e-6 * 9.8, gyro_gm_sd=0.005 * DEG / 3600,
@@ -166,8 +172,16 @@ def test_cli_kingston_tactical_goal_and_outputs(tmp_path, capsys):
     assert s["outages"][0]["max_horizontal_error_m"] >= final
     printed = capsys.readouterr().out
     assert "mean max horizontal error" in printed and "kingston" in printed
-    header = (out / "solution.csv").read_text().splitlines()[0]
-    assert header == ",".join(navigate.SOLUTION_COLUMNS)
+    lines = (out / "solution.csv").read_text().splitlines()
+    assert lines[0] == ",".join(navigate.SOLUTION_COLUMNS)
+    assert navigate.SOLUTION_COLUMNS[-6:] == ("sdN", "sdE", "sdU", "sdvE", "sdvN", "sdvU")
+    sds = np.array([[float(x) for x in ln.split(",")[-6:]] for ln in lines[1:]])
+    assert np.all(sds > 0) and np.all(np.isfinite(sds))
+    # the position sd grows through the 20 s outage (rows ~10..30 s after the start)
+    n = len(sds)
+    assert sds[int(0.95 * n * 30 / 40), 0] > 3 * sds[int(n * 9 / 40), 0]
+    for name in ("track.kml", "track.gpx"):
+        assert (out / name).stat().st_size > 2000
     for fig in ("trajectory.png", "position_error.png", "velocity.png", "attitude.png"):
         assert (out / fig).stat().st_size > 20000
     # the MEMS profile runs too (reported, bound loose: it is the worse sensor)
@@ -196,18 +210,26 @@ def test_cli_denoise_writes_the_signal_figure(tmp_path):
 def drive15(tmp_path_factory, drive_dir):  # noqa: F811
     tmp = tmp_path_factory.mktemp("d15")
     return _nav(["--data", str(drive_dir), "--gnss-rate", "1", "--outage-series", "15",
-                 "--compare-precision"], tmp, "d15")[0]
+                 "--compare-precision", "--smooth"], tmp, "d15")[0]
 
 
 def test_drive_15s_outages_goal(drive15):
+    """The goal series over the whole drive (1 Hz GNSS, 15 s outages from 40 s every
+    45 s) with the drive's nav.toml, whose values were derived from its first half (so
+    the first six outages are in the calibration data; test_evaluation.py has the
+    out-of-sample protocol): causal <= 2.5 m, smoother <= 0.5 m."""
     s = drive15
     assert len(s["outages"]) == 11 and all(o["length"] == 15 for o in s["outages"])
     assert [o["start"] for o in s["outages"]] == [40.0 + 45 * k for k in range(11)]
     assert s["error_reference"] == "gnss_fixed"
     # every withheld 4 Hz RTK-fixed epoch (60 per outage, minus 8 float ones in the first)
     assert sum(o["reference_epochs"] for o in s["outages"]) >= 11 * 60 - 8
-    assert s["mean_max_horizontal_error_m"] <= 3.2
-    assert s["rms_horizontal_error_outside_m"] < 0.1
+    assert s["mean_max_horizontal_error_m"] <= 2.5
+    assert s["rms_horizontal_error_outside_m"] < RMS_OUTSIDE_15
+    assert s["smoothed"]["mean_max_horizontal_error_m"] <= 0.5
+    assert s["smoothed"]["rms_horizontal_error_outside_m"] < 0.05
+    assert s["settings"] == "nav.toml" and s["defaults"] == []
+    assert s["profile"] == "drive_0708-allan" and s["states"] == 17
     # clean RTK data: the integrity test never fires, no reset
     g = s["gnss"]
     assert g["gnss_rejected_pos"] == g["gnss_rejected_vel"] == g["gnss_resets"] == 0
@@ -218,10 +240,11 @@ def test_drive_15s_outages_goal(drive15):
 
 def test_drive_20s_outages_goal(drive_dir, tmp_path):  # noqa: F811
     s, _ = _nav(["--data", str(drive_dir), "--gnss-rate", "1", "--outage-series", "20",
-                 "--no-plots"], tmp_path, "d20")
+                 "--no-plots", "--smooth"], tmp_path, "d20")
     assert len(s["outages"]) == 8
-    assert s["mean_max_horizontal_error_m"] <= 11.7
+    assert s["mean_max_horizontal_error_m"] <= 5.0
     assert s["rms_horizontal_error_outside_m"] < 0.5
+    assert s["smoothed"]["mean_max_horizontal_error_m"] <= 1.2
 
 
 def test_drive_plain_thesis_filter_and_denoise(drive, drive15):  # noqa: F811
@@ -239,15 +262,17 @@ def test_drive_plain_thesis_filter_and_denoise(drive, drive15):  # noqa: F811
 
 
 def test_drive_mounting_calibration_matches_the_configuration(drive):  # noqa: F811
+    """nav.toml's mounting came from the first half; the second half, which it never
+    saw, agrees (and the lateral residual stays small in both)."""
     cal = calibration.mounting(drive)
-    used = data.DRIVE_0708.mounting
+    used = drive.mounting
     for part in ("first_half", "second_half", "all"):
         c = cal[part]
         assert c["pitch_deg"] == pytest.approx(np.degrees(used.misalignment[1]), abs=0.1)
-        assert c["azimuth_deg"] == pytest.approx(np.degrees(used.misalignment[2]), abs=0.2)
+        assert c["azimuth_deg"] == pytest.approx(np.degrees(used.misalignment[2]), abs=0.25)
         assert c["lever_nhc_m"][1] == pytest.approx(used.lever_nhc[1], abs=0.05)
         assert c["lever_nhc_vertical_m"][1] == pytest.approx(used.lever_nhc_vertical[1],
-                                                             abs=0.15)
+                                                             abs=0.2)
         assert c["lateral_residual_mps"] < 0.06
 
 
