@@ -83,11 +83,11 @@ def imu_axes(ds: Dataset) -> dict:
 def _best_lag(t_ref, ref, t_sig, sig, lags) -> tuple[float, float]:
     """Lag (added to t_sig) maximising the correlation of sig with ref, parabolic
     refinement; returns (lag, correlation)."""
-    c = []
+    cl = []
     for lag in lags:
         s = np.interp(t_ref, t_sig + lag, sig)
-        c.append(np.corrcoef(s - s.mean(), ref - ref.mean())[0, 1])
-    c = np.array(c)
+        cl.append(np.corrcoef(s - s.mean(), ref - ref.mean())[0, 1])
+    c = np.array(cl)
     i = int(np.argmax(c))
     if 0 < i < len(c) - 1:
         den = c[i - 1] - 2 * c[i] + c[i + 1]

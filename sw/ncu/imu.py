@@ -96,7 +96,20 @@ def profile_from_dict(values: dict) -> ImuProfile:
     unknown = set(values) - fields
     if unknown:
         raise ValueError(f"unknown profile keys {', '.join(sorted(unknown))}")
-    prof = ImuProfile(**{k: (v if k == "name" else float(v)) for k, v in values.items()})
+    v = {k: float(x) for k, x in values.items() if k != "name"}
+    required = ("gyro_arw", "accel_vrw", "gyro_bias", "accel_bias", "gyro_gm_sd",
+                "gyro_gm_tau", "accel_gm_sd", "accel_gm_tau")
+    missing = [k for k in required if k not in v]
+    if missing:
+        raise ValueError(f"missing profile keys {', '.join(missing)}")
+    prof = ImuProfile(
+        name=str(values.get("name", "custom")), gyro_arw=v["gyro_arw"],
+        accel_vrw=v["accel_vrw"], gyro_bias=v["gyro_bias"], accel_bias=v["accel_bias"],
+        gyro_gm_sd=v["gyro_gm_sd"], gyro_gm_tau=v["gyro_gm_tau"],
+        accel_gm_sd=v["accel_gm_sd"], accel_gm_tau=v["accel_gm_tau"],
+        gyro_scale=v.get("gyro_scale", 0.0), accel_scale=v.get("accel_scale", 0.0),
+        gyro_vibration=v.get("gyro_vibration", 0.0),
+        accel_vibration=v.get("accel_vibration", 0.0))
     for k in fields - {"name"}:
         x = getattr(prof, k)
         if not (x >= 0.0 and np.isfinite(x)):

@@ -245,7 +245,7 @@ def mechanize_3d(state: NavState, w_ib, f_ib, dt, *, dtype=np.float64) -> NavSta
     dts = np.broadcast_to(np.asarray(dt, dtype=float), (len(w_ib),))
     sd = Strapdown(state.lat, state.lon, state.h, state.v, state.q, dtype=dtype)
     for w, fb, d in zip(w_ib.tolist(), f_ib.tolist(), dts.tolist(), strict=True):
-        sd.step(*w, *fb, d)
+        sd.step(w[0], w[1], w[2], fb[0], fb[1], fb[2], d)
     return NavState(sd.lat, sd.lon, sd.height, sd.v, sd.q)
 
 

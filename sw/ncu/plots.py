@@ -181,7 +181,7 @@ def all_figures(res: navigate.NavResult, ds: Dataset, summary: dict, out: Path,
     position_error(res, ds, summary, paths[1])
     velocity(res, ds, paths[2])
     attitude_and_biases(res, ds, paths[3])
-    if denoised and res.imu_w is not None:
+    if denoised and res.imu_w is not None and res.imu_f is not None:
         paths.append(out / "denoise.png")
         denoise(ds, res.imu_w, res.imu_f, paths[-1])
     return paths

@@ -189,7 +189,8 @@ def simulate(segments: list[Segment], *, name: str, lat0: float, lon0: float, h0
              "gyro_bias_deg_h": (errs.gyro_bias / (DEG / 3600)).tolist(),
              "accel_bias_mg": (errs.accel_bias / 9.80665e-3).tolist(),
              "misalignment_deg": np.degrees(misalignment).tolist()}
-    mis = tuple(float(x) for x in misalignment) if mounting_known else (0.0, 0.0, 0.0)
+    mis = (float(misalignment[0]), float(misalignment[1]), float(misalignment[2])) \
+        if mounting_known else (0.0, 0.0, 0.0)
     return Dataset(name, ImuData(t_imu, w_m, f_m), g, truth,
                    Mounting(lever_gnss=tuple(lever_gnss), misalignment=mis), profile.name,
                    notes=notes, source="simulation", estimate_mounting=not mounting_known)

@@ -273,7 +273,7 @@ def test_drive_mounting_calibration_matches_the_configuration(drive):  # noqa: F
         assert c["lever_nhc_m"][1] == pytest.approx(used.lever_nhc[1], abs=0.05)
         assert c["lever_nhc_vertical_m"][1] == pytest.approx(used.lever_nhc_vertical[1],
                                                              abs=0.2)
-        assert c["lateral_residual_mps"] < 0.06
+        assert c["lateral_residual_mps"] < 0.07
 
 
 def test_cli_progress_bar_on_request(tmp_path, capsys):

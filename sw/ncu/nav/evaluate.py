@@ -320,7 +320,7 @@ class EvalPlan:
     calibrate: bool = True          # estimate time offset and mounting on the first part
 
 
-def _stats(x: list[float]) -> dict:
+def _stats(x: list[float | None]) -> dict:
     a = np.array([v for v in x if v is not None and math.isfinite(v)])
     if len(a) == 0:
         return {"n": 0}
@@ -336,7 +336,8 @@ def monte_carlo(ds: Dataset, cfg: NavConfig, length: float, starts: list[float],
     and is smoothed (the smoother's error inside the outage)."""
     nav = Navigator(ds, replace(cfg, smooth=False), (), gnss_rate, **nav_kw)
     t0 = float(ds.gnss.t[0])
-    causal, smoothed = [], []
+    causal: list[float | None] = []
+    smoothed: list[float | None] = []
     for s in sorted(starts):
         a = t0 + s
         nav.run_until(a - 1e-9)

@@ -400,7 +400,7 @@ class Navigator:
         n = self.n
         phi15 = kalman.transition(self.F, dt)
         qc = np.diag(self.qc)
-        if self.vib_w is not None:
+        if self.vib_w is not None and self.vib_f is not None:
             # vibration: the sample-to-sample spread of the sensors (aliased vibration
             # integrates like white noise) adds to the attitude and velocity noise,
             # per body axis, rotated to the navigation frame

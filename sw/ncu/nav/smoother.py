@@ -51,14 +51,14 @@ def smooth(res: NavResult) -> Smoothed:
     # interpolate: at a row time in (t_{j-1}, t_j] between post[j-1] and prior[j]; at
     # exactly t_j (the row after the update) post[j]
     tr = res.t
-    j = np.searchsorted(t, tr, side="left")           # t[j-1] < tr <= t[j]
-    at = (j < nj) & (t[np.minimum(j, nj - 1)] == tr)
-    jj = np.clip(j, 1, nj - 1)
+    js = np.searchsorted(t, tr, side="left")           # t[j-1] < tr <= t[j]
+    at = (js < nj) & (t[np.minimum(js, nj - 1)] == tr)
+    jj = np.clip(js, 1, nj - 1)
     w = np.clip((tr - t[jj - 1]) / np.maximum(t[jj] - t[jj - 1], 1e-12), 0.0, 1.0)
     e = post[jj - 1] * (1 - w)[:, None] + prior[jj] * w[:, None]
-    e[at] = post[j[at]]
-    e[j == 0] = post[0]
-    e[j >= nj] = post[-1]
+    e[at] = post[js[at]]
+    e[js == 0] = post[0]
+    e[js >= nj] = post[-1]
     var = ps[jj - 1] * (1 - w)[:, None] + ps[jj] * w[:, None]
     m, nn = earth.radii(res.lat)
     dlat = e[:, 0] / (m + res.h)
