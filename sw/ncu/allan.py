@@ -24,16 +24,17 @@ from ncu import earth
 from ncu.imu import GENERIC_MEMS, ImuProfile
 from ncu.records import Dataset
 
-GM_PEAK = 1.89          # tau of the Allan maximum of a Gauss-Markov process / its tau
-BI_FACTOR = 0.664       # Allan floor of flicker noise / bias instability
+GM_PEAK = 1.89  # tau of the Allan maximum of a Gauss-Markov process / its tau
+BI_FACTOR = 0.664  # Allan floor of flicker noise / bias instability
 # the shortest Gauss-Markov correlation time given to the filter: standstills of tens
 # of seconds cannot show how the bias wanders over minutes, and a bias model shorter
 # than the outages would not carry the calibration through them
-MIN_GM_TAU = 300.0      # [s]
+MIN_GM_TAU = 300.0  # [s]
 
 
-def allan_deviation(x: np.ndarray, rate: float, taus: np.ndarray | None = None
-                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def allan_deviation(
+    x: np.ndarray, rate: float, taus: np.ndarray | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Overlapping Allan deviation of the samples x [N, k] (a rate: rad/s or m/s^2) at
     `rate` Hz. Returns (taus [T], deviation [T, k], number of clusters [T])."""
     x = np.asarray(x, dtype=float)
@@ -49,15 +50,16 @@ def allan_deviation(x: np.ndarray, rate: float, taus: np.ndarray | None = None
     theta = np.vstack([np.zeros((1, x.shape[1])), np.cumsum(x, axis=0) * dt])
     dev, clusters = [], []
     for mi in m:
-        d = theta[2 * mi:] - 2 * theta[mi:-mi] + theta[:-2 * mi]
+        d = theta[2 * mi :] - 2 * theta[mi:-mi] + theta[: -2 * mi]
         tau = mi * dt
         dev.append(np.sqrt(np.sum(d * d, axis=0) / (2 * tau * tau * len(d))))
         clusters.append(len(d))
     return m * dt, np.array(dev).reshape(len(m), x.shape[1]), np.array(clusters)
 
 
-def static_segments(ds: Dataset, until: float | None = None, min_length: float = 5.0
-                    ) -> list[tuple[float, float]]:
+def static_segments(
+    ds: Dataset, until: float | None = None, min_length: float = 5.0
+) -> list[tuple[float, float]]:
     """[(t0, t1)] of the standstills (absolute times) ending before `until`."""
     from ncu.calibration import standstill_segments
 
@@ -99,13 +101,20 @@ def noise_terms(taus: np.ndarray, dev: np.ndarray) -> dict:
         short = taus <= max(1.0, taus[min(3, len(taus) - 1)])
         rw = float(np.median((d * np.sqrt(taus))[short]))
         i = int(np.argmin(d))
-        out.append({"random_walk": rw, "bias_instability": float(d[i] / BI_FACTOR),
-                    "floor_tau_s": float(taus[i]), "floor_reached": bool(i < len(d) - 1)})
+        out.append(
+            {
+                "random_walk": rw,
+                "bias_instability": float(d[i] / BI_FACTOR),
+                "floor_tau_s": float(taus[i]),
+                "floor_reached": bool(i < len(d) - 1),
+            }
+        )
     return {"axes": out}
 
 
-def profile_from_standstills(ds: Dataset, until: float | None = None, name: str = "allan",
-                             min_length: float = 5.0) -> tuple[ImuProfile, dict]:
+def profile_from_standstills(
+    ds: Dataset, until: float | None = None, name: str = "allan", min_length: float = 5.0
+) -> tuple[ImuProfile, dict]:
     """An ImuProfile from the data's standstills (before `until`): white noise densities
     and Gauss-Markov drift from the Allan deviation (the worst axis of each sensor:
     conservative), turn-on biases from the standstill means (gyro: the largest mean
@@ -117,8 +126,10 @@ def profile_from_standstills(ds: Dataset, until: float | None = None, name: str 
         where = "" if until is None else " before the limit"
         raise ValueError(f"no standstill of at least {min_length:g} s in the data{where}")
     rate = 1.0 / float(np.median(np.diff(ds.imu.t)))
-    rep: dict = {"segments": [(a - float(ds.gnss.t[0]), b - a) for a, b in segs],
-                 "imu_rate_hz": rate}
+    rep: dict = {
+        "segments": [(a - float(ds.gnss.t[0]), b - a) for a, b in segs],
+        "imu_rate_hz": rate,
+    }
     terms = {}
     for ch in ("gyro", "accel"):
         taus, dev = _combine(segs, ds, ch, rate)
@@ -139,12 +150,18 @@ def profile_from_standstills(ds: Dataset, until: float | None = None, name: str 
         return max(ax["floor_tau_s"] / GM_PEAK, MIN_GM_TAU)
 
     prof = replace(
-        GENERIC_MEMS, name=name,
-        gyro_arw=worst("gyro", "random_walk"), accel_vrw=worst("accel", "random_walk"),
-        gyro_gm_sd=worst("gyro", "bias_instability"), gyro_gm_tau=tau("gyro"),
-        accel_gm_sd=worst("accel", "bias_instability"), accel_gm_tau=tau("accel"),
+        GENERIC_MEMS,
+        name=name,
+        gyro_arw=worst("gyro", "random_walk"),
+        accel_vrw=worst("accel", "random_walk"),
+        gyro_gm_sd=worst("gyro", "bias_instability"),
+        gyro_gm_tau=tau("gyro"),
+        accel_gm_sd=worst("accel", "bias_instability"),
+        accel_gm_tau=tau("accel"),
         gyro_bias=max(float(max(wm)), worst("gyro", "bias_instability")),
         accel_bias=max(float(max(fn)), worst("accel", "bias_instability")),
-        gyro_scale=0.0, accel_scale=0.0)
+        gyro_scale=0.0,
+        accel_scale=0.0,
+    )
     rep["profile"] = {k: getattr(prof, k) for k in prof.__dataclass_fields__}
     return prof, rep

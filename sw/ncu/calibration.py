@@ -59,11 +59,15 @@ def imu_axes(ds: Dataset) -> dict:
         if m.sum() < 50:
             continue
         fm = imu.f[m].mean(axis=0)
-        out["standstills"].append({
-            "start_s": a - float(ds.gnss.t[0]), "length_s": b - a,
-            "f_mean": fm.tolist(),
-            "tilt_from_z_deg": float(np.degrees(np.arccos(fm[2] / np.linalg.norm(fm)))),
-            "norm_over_g": float(np.linalg.norm(fm) / g_loc)})
+        out["standstills"].append(
+            {
+                "start_s": a - float(ds.gnss.t[0]),
+                "length_s": b - a,
+                "f_mean": fm.tolist(),
+                "tilt_from_z_deg": float(np.degrees(np.arccos(fm[2] / np.linalg.norm(fm)))),
+                "norm_over_g": float(np.linalg.norm(fm) / g_loc),
+            }
+        )
     t, v = _gnss_enu_velocity(ds)
     sp = np.hypot(v[:, 0], v[:, 1])
     course = np.unwrap(np.arctan2(v[:, 0], v[:, 1]))
@@ -149,7 +153,7 @@ def mounting(ds: Dataset, gnss_rate: float | None = None) -> dict:
     c_bl = attitude.dcm_from_euler(*res.rpy.T)
     vb = np.einsum("kji,kj->ki", c_bl, res.v)
     k0 = int(np.searchsorted(ds.imu.t, res.t[0]))
-    w = ds.imu.w[k0:k0 + len(res.t)]
+    w = ds.imu.w[k0 : k0 + len(res.t)]
     bg = np.column_stack([np.interp(res.t, res.bias_t, res.gyro_bias[:, i]) for i in range(3)])
     w = w - bg
     n = max(1, int(round(0.5 * res.stats["imu_rate_hz"])))
@@ -162,23 +166,29 @@ def mounting(ds: Dataset, gnss_rate: float | None = None) -> dict:
     m = np.hypot(res.v[:, 0], res.v[:, 1]) > 3.0
     mid = 0.5 * (res.t[0] + res.t[-1])
     out = {}
-    for name, mm in (("all", m), ("first_half", m & (res.t < mid)),
-                     ("second_half", m & (res.t >= mid))):
+    for name, mm in (
+        ("all", m),
+        ("first_half", m & (res.t < mid)),
+        ("second_half", m & (res.t >= mid)),
+    ):
         a = np.column_stack([vy[mm], wz[mm], wy[mm]])
         s_lat, *_ = np.linalg.lstsq(a, vx[mm], rcond=None)
         b = np.column_stack([vy[mm], wx[mm]])
         s_v, *_ = np.linalg.lstsq(b, vz[mm], rcond=None)
-        out[name] = {"azimuth_deg": float(np.degrees(np.arctan(s_lat[0]))),
-                     "pitch_deg": float(np.degrees(np.arctan(s_v[0]))),
-                     "lever_nhc_m": [0.0, float(s_lat[1]), float(-s_lat[2])],
-                     "lever_nhc_vertical_m": [0.0, float(-s_v[1]), float(-s_lat[2])],
-                     "lateral_residual_mps": float(np.std(vx[mm] - a @ s_lat)),
-                     "vertical_residual_mps": float(np.std(vz[mm] - b @ s_v))}
+        out[name] = {
+            "azimuth_deg": float(np.degrees(np.arctan(s_lat[0]))),
+            "pitch_deg": float(np.degrees(np.arctan(s_v[0]))),
+            "lever_nhc_m": [0.0, float(s_lat[1]), float(-s_lat[2])],
+            "lever_nhc_vertical_m": [0.0, float(-s_v[1]), float(-s_lat[2])],
+            "lateral_residual_mps": float(np.std(vx[mm] - a @ s_lat)),
+            "vertical_residual_mps": float(np.std(vz[mm] - b @ s_v)),
+        }
     return out
 
 
-def innovation_consistency(ds: Dataset, gnss_rate: float | None = 1.0, skip: float = 40.0,
-                           **cfg_kw) -> dict:
+def innovation_consistency(
+    ds: Dataset, gnss_rate: float | None = 1.0, skip: float = 40.0, **cfg_kw
+) -> dict:
     """Normalised innovation squared (NIS) of the GNSS updates of an ungated run without
     outages (its mean is the number of measurements, 6, for a consistent filter) and
     the innovation rms, after the first `skip` seconds."""
@@ -189,6 +199,9 @@ def innovation_consistency(ds: Dataset, gnss_rate: float | None = 1.0, skip: flo
     log = [e for e in res.stats["nis_log"] if e[0] >= res.t[0] + skip and e[2] == 6]
     nis = np.array([e[1] for e in log])
     y = np.array([e[3] for e in log])
-    return {"epochs": len(nis), "mean_nis": float(nis.mean()),
-            "pos_innovation_rms_m": float(np.sqrt(np.mean(y[:, :2] ** 2))),
-            "vel_innovation_rms_mps": float(np.sqrt(np.mean(y[:, 3:5] ** 2)))}
+    return {
+        "epochs": len(nis),
+        "mean_nis": float(nis.mean()),
+        "pos_innovation_rms_m": float(np.sqrt(np.mean(y[:, :2] ** 2))),
+        "vel_innovation_rms_mps": float(np.sqrt(np.mean(y[:, 3:5] ** 2))),
+    }

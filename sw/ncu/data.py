@@ -49,27 +49,68 @@ CONFIG_NAME = "nav.toml"
 # the keys nav.toml may hold (a misspelt key is an error, not silently ignored)
 SCHEMA: dict[str, dict[str, Any]] = {
     "": {"name": str},
-    "imu": {"file": str, "columns": list, "time": str, "time_unit": str, "time_tags": str,
-            "gyro": list, "accel": list, "gyro_unit": str, "accel_unit": str, "axes": list,
-            "time_offset": float},
-    "gnss": {"file": str, "format": str, "velocity_window": float, "leap_seconds": float,
-             "hdop_sd": float, "date": str},
+    "imu": {
+        "file": str,
+        "columns": list,
+        "time": str,
+        "time_unit": str,
+        "time_tags": str,
+        "gyro": list,
+        "accel": list,
+        "gyro_unit": str,
+        "accel_unit": str,
+        "axes": list,
+        "time_offset": float,
+    },
+    "gnss": {
+        "file": str,
+        "format": str,
+        "velocity_window": float,
+        "leap_seconds": float,
+        "hdop_sd": float,
+        "date": str,
+    },
     "truth": {"file": str},
-    "mounting": {"lever_gnss": list, "lever_nhc": list, "lever_nhc_vertical": list,
-                 "misalignment_deg": list, "estimate": bool, "misalignment_sd_deg": list},
-    "profile": {"name": str, "file": str, **{k: float for k in (
-        "gyro_arw", "accel_vrw", "gyro_bias", "accel_bias", "gyro_gm_sd", "gyro_gm_tau",
-        "accel_gm_sd", "accel_gm_tau", "gyro_scale", "accel_scale", "gyro_vibration",
-        "accel_vibration")}, "source": str},
+    "mounting": {
+        "lever_gnss": list,
+        "lever_nhc": list,
+        "lever_nhc_vertical": list,
+        "misalignment_deg": list,
+        "estimate": bool,
+        "misalignment_sd_deg": list,
+    },
+    "profile": {
+        "name": str,
+        "file": str,
+        **{
+            k: float
+            for k in (
+                "gyro_arw",
+                "accel_vrw",
+                "gyro_bias",
+                "accel_bias",
+                "gyro_gm_sd",
+                "gyro_gm_tau",
+                "accel_gm_sd",
+                "accel_gm_tau",
+                "gyro_scale",
+                "accel_scale",
+                "gyro_vibration",
+                "accel_vibration",
+            )
+        },
+        "source": str,
+    },
 }
 
 # defaults for what a folder does not state, and how they are reported
-DEFAULT_MISALIGNMENT_SD_DEG = (5.0, 5.0)       # prior of the online mounting estimate
+DEFAULT_MISALIGNMENT_SD_DEG = (5.0, 5.0)  # prior of the online mounting estimate
 TIME_UNITS = {"s": 1.0, "ms": 1e-3, "us": 1e-6, "ns": 1e-9}
 AXES = {"x": 0, "y": 1, "z": 2}
 
 
 # -- settings -------------------------------------------------------------------------
+
 
 def read_settings(path: Path | str) -> dict:
     """A nav.toml as a dict, its keys checked against SCHEMA."""
@@ -88,8 +129,9 @@ def check_settings(cfg: dict, path: Path | str) -> None:
     for key, val in cfg.items():
         if isinstance(val, dict):
             if key not in SCHEMA or key == "":
-                raise DataError(path, f"unknown table [{key}] (known: "
-                                f"{', '.join(k for k in SCHEMA if k)})")
+                raise DataError(
+                    path, f"unknown table [{key}] (known: {', '.join(k for k in SCHEMA if k)})"
+                )
             for k, v in val.items():
                 _check_key(path, f"{key}.{k}", SCHEMA[key].get(k), v)
         else:
@@ -99,8 +141,9 @@ def check_settings(cfg: dict, path: Path | str) -> None:
 def _check_key(path, name: str, typ, val) -> None:
     if typ is None:
         raise DataError(path, f"unknown key '{name}'")
-    ok = isinstance(val, typ) or (typ is float and isinstance(val, int)
-                                  and not isinstance(val, bool))
+    ok = isinstance(val, typ) or (
+        typ is float and isinstance(val, int) and not isinstance(val, bool)
+    )
     if not ok:
         raise DataError(path, f"'{name}' must be a {typ.__name__}, not {val!r}")
 
@@ -125,15 +168,20 @@ def parse_override(text: str) -> dict:
     try:
         v = tomllib.loads(f"v = {value.strip()}")["v"]
     except tomllib.TOMLDecodeError:
-        v = value.strip()                            # a bare string
+        v = value.strip()  # a bare string
     table, _, key = name.strip().rpartition(".")
     return {table: {key: v}} if table else {key: v}
 
 
 # -- tables ---------------------------------------------------------------------------
 
-def _read_csv(path: Path, required: tuple[str, ...], optional: tuple[str, ...] = (),
-              names: list[str] | None = None):
+
+def _read_csv(
+    path: Path,
+    required: tuple[str, ...],
+    optional: tuple[str, ...] = (),
+    names: list[str] | None = None,
+):
     """Columns of a CSV file, as float arrays: with a header line, or without one when
     `names` gives the columns in file order (a header, if present, is then skipped).
     Empty cells are NaN in `optional` columns and an error elsewhere; a NaN anywhere it
@@ -158,9 +206,13 @@ def _read_csv(path: Path, required: tuple[str, ...], optional: tuple[str, ...] =
         header = list(names) if names is not None else first
         missing = [c for c in required if c not in header]
         if missing:
-            raise DataError(path, f"missing column(s) {', '.join(missing)} in the "
-                            f"{'header' if names is None else 'column names'} "
-                            f"(expected {', '.join(required)})", 1)
+            raise DataError(
+                path,
+                f"missing column(s) {', '.join(missing)} in the "
+                f"{'header' if names is None else 'column names'} "
+                f"(expected {', '.join(required)})",
+                1,
+            )
         idx = [header.index(c) for c in required]
         opt = {header.index(c) for c in optional if c in header}
         out = []
@@ -181,8 +233,9 @@ def _read_csv(path: Path, required: tuple[str, ...], optional: tuple[str, ...] =
                 try:
                     x = float(s)
                 except ValueError:
-                    raise DataError(path, f"column '{header[i]}': '{s}' is not a number",
-                                    lineno) from None
+                    raise DataError(
+                        path, f"column '{header[i]}': '{s}' is not a number", lineno
+                    ) from None
                 if math.isnan(x) and i not in opt:
                     raise DataError(path, f"NaN in column '{header[i]}'", lineno)
                 if math.isinf(x):
@@ -224,8 +277,11 @@ def axes_matrix(axes: list[str], path: Path | str = CONFIG_NAME) -> np.ndarray:
             raise DataError(path, f"imu.axes: '{name}' is not one of x, y, z, -x, -y, -z")
         a[row, AXES[s]] = sign
     if abs(np.linalg.det(a) - 1.0) > 1e-9:
-        raise DataError(path, f"imu.axes {axes!r} is not a right-handed rotation of the "
-                        "sensor axes (each axis once, determinant +1)")
+        raise DataError(
+            path,
+            f"imu.axes {axes!r} is not a right-handed rotation of the "
+            "sensor axes (each axis once, determinant +1)",
+        )
     return a
 
 
@@ -240,29 +296,37 @@ def _triple(path, cfg: dict, key: str, default) -> tuple[float, float, float]:
 
 # -- readers --------------------------------------------------------------------------
 
+
 def _read_imu(folder: Path, icfg: dict, cfgpath: Path, notes: dict) -> ImuData:
     p = folder / icfg.get("file", "imu.csv")
     names = icfg.get("columns")
     tcol = icfg.get("time", "t")
     gcols = list(icfg.get("gyro", ["wx", "wy", "wz"]))
     acols = list(icfg.get("accel", ["fx", "fy", "fz"]))
-    lines, a = _read_csv(p, (tcol, *gcols, *acols), (),
-                         None if names is None else [str(x) for x in names])
+    lines, a = _read_csv(
+        p, (tcol, *gcols, *acols), (), None if names is None else [str(x) for x in names]
+    )
     try:
         tk = TIME_UNITS[icfg.get("time_unit", "s")]
-        gyro, accel = to_si(a[:, 1:4], a[:, 4:7], gyro_unit=icfg.get("gyro_unit", "rad/s"),
-                            accel_unit=icfg.get("accel_unit", "m/s^2"))
+        gyro, accel = to_si(
+            a[:, 1:4],
+            a[:, 4:7],
+            gyro_unit=icfg.get("gyro_unit", "rad/s"),
+            accel_unit=icfg.get("accel_unit", "m/s^2"),
+        )
     except KeyError as err:
-        raise DataError(cfgpath, f"unknown unit {err} (time: {', '.join(TIME_UNITS)}; "
-                        "gyro: rad/s, deg/s; accel: m/s^2, g)") from None
+        raise DataError(
+            cfgpath,
+            f"unknown unit {err} (time: {', '.join(TIME_UNITS)}; "
+            "gyro: rad/s, deg/s; accel: m/s^2, g)",
+        ) from None
     t = a[:, 0] * tk
     if "time_tags" in icfg:
         ends = _line_ends(p)
         data_rows = np.isin(np.arange(1, len(ends) + 1), lines)
         tick = t - t[0]
         formats.check_time(p, lines, tick)
-        t, tag_notes = formats.tagged_times(tick, ends, data_rows,
-                                            folder / icfg["time_tags"])
+        t, tag_notes = formats.tagged_times(tick, ends, data_rows, folder / icfg["time_tags"])
         notes.update(tag_notes)
     else:
         formats.check_time(p, lines, t)
@@ -276,9 +340,12 @@ def _read_gnss(folder: Path, gcfg: dict, cfgpath: Path) -> GnssData:
     if fmt == "rtklib-pos":
         return formats.read_rtklib_pos(p)
     if fmt == "nmea":
-        return formats.read_nmea(p, leap_seconds=float(gcfg.get("leap_seconds", 18.0)),
-                                 hdop_sd=float(gcfg.get("hdop_sd", 2.0)),
-                                 date=gcfg.get("date"))
+        return formats.read_nmea(
+            p,
+            leap_seconds=float(gcfg.get("leap_seconds", 18.0)),
+            hdop_sd=float(gcfg.get("hdop_sd", 2.0)),
+            date=gcfg.get("date"),
+        )
     if fmt != "generic":
         raise DataError(cfgpath, f"gnss.format '{fmt}': one of generic, rtklib-pos, nmea")
     lines, g = _read_csv(p, GNSS_COLUMNS, GNSS_OPTIONAL)
@@ -288,16 +355,29 @@ def _read_gnss(folder: Path, gcfg: dict, cfgpath: Path) -> GnssData:
         if len(bad):
             raise DataError(p, f"{name} {g[bad[0], col]} deg out of range", int(lines[bad[0]]))
     n = len(g)
-    return GnssData(g[:, 0].copy(), np.radians(g[:, 1]), np.radians(g[:, 2]), g[:, 3].copy(),
-                    g[:, 4:7].copy(), np.repeat(g[:, 7:8], 3, axis=1),
-                    np.repeat(g[:, 8:9], 3, axis=1), np.zeros(n, dtype=int))
+    return GnssData(
+        g[:, 0].copy(),
+        np.radians(g[:, 1]),
+        np.radians(g[:, 2]),
+        g[:, 3].copy(),
+        g[:, 4:7].copy(),
+        np.repeat(g[:, 7:8], 3, axis=1),
+        np.repeat(g[:, 8:9], 3, axis=1),
+        np.zeros(n, dtype=int),
+    )
 
 
 def _read_truth(p: Path) -> Truth:
     lines, r = _read_csv(p, TRUTH_COLUMNS)
     formats.check_time(p, lines, r[:, 0])
-    return Truth(r[:, 0].copy(), np.radians(r[:, 1]), np.radians(r[:, 2]), r[:, 3].copy(),
-                 r[:, 4:7].copy(), np.radians(r[:, 7:10]))
+    return Truth(
+        r[:, 0].copy(),
+        np.radians(r[:, 1]),
+        np.radians(r[:, 2]),
+        r[:, 3].copy(),
+        r[:, 4:7].copy(),
+        np.radians(r[:, 7:10]),
+    )
 
 
 def _profile(folder: Path, pcfg: dict, cfgpath: Path) -> ImuProfile | str:
@@ -309,8 +389,10 @@ def _profile(folder: Path, pcfg: dict, cfgpath: Path) -> ImuProfile | str:
     name = pcfg.get("name", "custom" if values else GENERIC_MEMS.name)
     if not values:
         if name not in PROFILES:
-            raise DataError(cfgpath, f"unknown IMU profile '{name}' (one of "
-                            f"{', '.join(PROFILES)}, or give its values)")
+            raise DataError(
+                cfgpath,
+                f"unknown IMU profile '{name}' (one of {', '.join(PROFILES)}, or give its values)",
+            )
         return name
     try:
         return profile_from_dict({"name": name, **values})
@@ -318,8 +400,9 @@ def _profile(folder: Path, pcfg: dict, cfgpath: Path) -> ImuProfile | str:
         raise DataError(cfgpath, f"[profile]: {err}") from None
 
 
-def load(folder: Path | str, settings: dict | None = None,
-         config: Path | str | None = None) -> Dataset:
+def load(
+    folder: Path | str, settings: dict | None = None, config: Path | str | None = None
+) -> Dataset:
     """A data folder: its nav.toml (or `config`) describes the files; without one the
     generic layout (imu.csv, gnss.csv) with conservative defaults. `settings` (nested
     dict, as nav.toml) override the file's values (the CLI's --set)."""
@@ -334,9 +417,12 @@ def load(folder: Path | str, settings: dict | None = None,
     elif (folder / "imu.csv").exists() and (folder / "gnss.csv").exists():
         cfg, source = {}, "defaults"
     else:
-        raise DataError(folder, "not a data set: no known layout (expected imu.csv and "
-                        f"gnss.csv in the generic format, or a {CONFIG_NAME} naming the "
-                        "files; see docs/navigation.md)")
+        raise DataError(
+            folder,
+            "not a data set: no known layout (expected imu.csv and "
+            f"gnss.csv in the generic format, or a {CONFIG_NAME} naming the "
+            "files; see docs/navigation.md)",
+        )
     if settings:
         check_settings(settings, "--set")
         cfg = merge_settings(cfg, settings)
@@ -355,8 +441,11 @@ def load(folder: Path | str, settings: dict | None = None,
             imu = replace(imu, t=imu.t - week * formats.WEEK)
         notes["gps_week"] = week
     elif "time_tags" in icfg:
-        raise DataError(cfgpath, "imu.time_tags gives GPST times: the GNSS must be in GPST "
-                        "too (gnss.format rtklib-pos or nmea)")
+        raise DataError(
+            cfgpath,
+            "imu.time_tags gives GPST times: the GNSS must be in GPST "
+            "too (gnss.format rtklib-pos or nmea)",
+        )
     tpath = folder / cfg.get("truth", {}).get("file", "truth.csv")
     truth = _read_truth(tpath) if tpath.exists() else None
 
@@ -366,8 +455,10 @@ def load(folder: Path | str, settings: dict | None = None,
     if "lever_gnss" not in mcfg:
         defaults.append("mounting.lever_gnss: 0 (antenna at the IMU)")
     if "misalignment_deg" not in mcfg:
-        defaults.append("mounting.misalignment_deg: 0, pitch and azimuth estimated online "
-                        f"(prior {DEFAULT_MISALIGNMENT_SD_DEG[0]:g} deg)")
+        defaults.append(
+            "mounting.misalignment_deg: 0, pitch and azimuth estimated online "
+            f"(prior {DEFAULT_MISALIGNMENT_SD_DEG[0]:g} deg)"
+        )
     if "time_offset" not in icfg:
         defaults.append("imu.time_offset: 0 s")
     if "velocity_window" not in gcfg:
@@ -378,18 +469,26 @@ def load(folder: Path | str, settings: dict | None = None,
     mounting = Mounting(
         lever_gnss=_triple(cfgpath, mcfg, "lever_gnss", (0, 0, 0)),
         lever_nhc=_triple(cfgpath, mcfg, "lever_nhc", (0, 0, 0)),
-        lever_nhc_vertical=None if lv is None else _triple(cfgpath, mcfg,
-                                                           "lever_nhc_vertical", lv),
-        misalignment=tuple(x * DEG for x in _triple(cfgpath, mcfg, "misalignment_deg",
-                                                     (0, 0, 0))))  # type: ignore[arg-type]
+        lever_nhc_vertical=None if lv is None else _triple(cfgpath, mcfg, "lever_nhc_vertical", lv),
+        misalignment=tuple(x * DEG for x in _triple(cfgpath, mcfg, "misalignment_deg", (0, 0, 0))),
+    )  # type: ignore[arg-type]
     msd = [float(x) for x in mcfg.get("misalignment_sd_deg", DEFAULT_MISALIGNMENT_SD_DEG)]
     if len(msd) != 2:
-        raise DataError(cfgpath, "mounting.misalignment_sd_deg needs 2 numbers (pitch, "
-                        "azimuth)")
-    return Dataset(str(cfg.get("name", folder.name)), imu, gnss, truth, mounting,
-                   _profile(folder, pcfg, cfgpath), float(gcfg.get("velocity_window", 0.0)),
-                   notes, source, tuple(defaults), bool(mcfg.get("estimate", True)),
-                   (msd[0] * DEG, msd[1] * DEG))
+        raise DataError(cfgpath, "mounting.misalignment_sd_deg needs 2 numbers (pitch, azimuth)")
+    return Dataset(
+        str(cfg.get("name", folder.name)),
+        imu,
+        gnss,
+        truth,
+        mounting,
+        _profile(folder, pcfg, cfgpath),
+        float(gcfg.get("velocity_window", 0.0)),
+        notes,
+        source,
+        tuple(defaults),
+        bool(mcfg.get("estimate", True)),
+        (msd[0] * DEG, msd[1] * DEG),
+    )
 
 
 def read_generic(folder: Path | str) -> Dataset:
@@ -399,6 +498,7 @@ def read_generic(folder: Path | str) -> Dataset:
 
 
 # -- writing --------------------------------------------------------------------------
+
 
 def _toml_value(v) -> str:
     if isinstance(v, bool):
@@ -426,10 +526,24 @@ def toml_text(cfg: dict, comments: dict | None = None) -> str:
 
 
 def profile_settings(p: ImuProfile) -> dict:
-    return {k: getattr(p, k) for k in ("name", "gyro_arw", "accel_vrw", "gyro_bias",
-                                       "accel_bias", "gyro_gm_sd", "gyro_gm_tau",
-                                       "accel_gm_sd", "accel_gm_tau", "gyro_scale",
-                                       "accel_scale", "gyro_vibration", "accel_vibration")}
+    return {
+        k: getattr(p, k)
+        for k in (
+            "name",
+            "gyro_arw",
+            "accel_vrw",
+            "gyro_bias",
+            "accel_bias",
+            "gyro_gm_sd",
+            "gyro_gm_tau",
+            "accel_gm_sd",
+            "accel_gm_tau",
+            "gyro_scale",
+            "accel_scale",
+            "gyro_vibration",
+            "accel_vibration",
+        )
+    }
 
 
 def write_generic(ds: Dataset, folder: Path | str) -> None:
@@ -437,31 +551,58 @@ def write_generic(ds: Dataset, folder: Path | str) -> None:
     and profile in nav.toml."""
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
-    np.savetxt(folder / "imu.csv", np.column_stack([ds.imu.t, ds.imu.w, ds.imu.f]),
-               delimiter=",", header=",".join(IMU_COLUMNS), comments="", fmt="%.9g")
+    np.savetxt(
+        folder / "imu.csv",
+        np.column_stack([ds.imu.t, ds.imu.w, ds.imu.f]),
+        delimiter=",",
+        header=",".join(IMU_COLUMNS),
+        comments="",
+        fmt="%.9g",
+    )
     g = ds.gnss
-    cols = np.column_stack([g.t, np.degrees(g.lat), np.degrees(g.lon), g.h, g.v,
-                            np.nanmax(g.sd_pos, axis=1), np.nanmax(g.sd_vel, axis=1)])
+    cols = np.column_stack(
+        [
+            g.t,
+            np.degrees(g.lat),
+            np.degrees(g.lon),
+            g.h,
+            g.v,
+            np.nanmax(g.sd_pos, axis=1),
+            np.nanmax(g.sd_vel, axis=1),
+        ]
+    )
     with (folder / "gnss.csv").open("w") as fh:
         fh.write(",".join(GNSS_COLUMNS) + "\n")
         for row in cols:
             fh.write(",".join("" if np.isnan(x) else f"{x:.11g}" for x in row) + "\n")
     if ds.truth is not None:
         tr = ds.truth
-        np.savetxt(folder / "truth.csv",
-                   np.column_stack([tr.t, np.degrees(tr.lat), np.degrees(tr.lon), tr.h, tr.v,
-                                    np.degrees(tr.rpy)]),
-                   delimiter=",", header=",".join(TRUTH_COLUMNS), comments="", fmt="%.11g")
+        np.savetxt(
+            folder / "truth.csv",
+            np.column_stack(
+                [tr.t, np.degrees(tr.lat), np.degrees(tr.lon), tr.h, tr.v, np.degrees(tr.rpy)]
+            ),
+            delimiter=",",
+            header=",".join(TRUTH_COLUMNS),
+            comments="",
+            fmt="%.11g",
+        )
     m = ds.mounting
-    mount: dict = {"lever_gnss": list(m.lever_gnss), "lever_nhc": list(m.lever_nhc),
-                   "misalignment_deg": [math.degrees(x) for x in m.misalignment],
-                   "estimate": ds.estimate_mounting,
-                   "misalignment_sd_deg": [math.degrees(x) for x in ds.mounting_sd]}
+    mount: dict = {
+        "lever_gnss": list(m.lever_gnss),
+        "lever_nhc": list(m.lever_nhc),
+        "misalignment_deg": [math.degrees(x) for x in m.misalignment],
+        "estimate": ds.estimate_mounting,
+        "misalignment_sd_deg": [math.degrees(x) for x in ds.mounting_sd],
+    }
     if m.lever_nhc_vertical is not None:
         mount["lever_nhc_vertical"] = list(m.lever_nhc_vertical)
-    prof = {"name": ds.profile} if isinstance(ds.profile, str) else \
-        profile_settings(ds.profile)
-    cfg = {"name": ds.name, "imu": {"time_offset": 0.0},
-           "gnss": {"velocity_window": ds.gnss_vel_window}, "mounting": mount,
-           "profile": prof}
+    prof = {"name": ds.profile} if isinstance(ds.profile, str) else profile_settings(ds.profile)
+    cfg = {
+        "name": ds.name,
+        "imu": {"time_offset": 0.0},
+        "gnss": {"velocity_window": ds.gnss_vel_window},
+        "mounting": mount,
+        "profile": prof,
+    }
     (folder / CONFIG_NAME).write_text(toml_text(cfg))

@@ -23,7 +23,7 @@ from ncu.records import Q_DGPS, Q_FIX, Q_FLOAT, Q_SINGLE, DataError, GnssData
 GPS_EPOCH = _dt.datetime(1980, 1, 6, tzinfo=_dt.UTC)
 UNIX_TO_GPS = (GPS_EPOCH - _dt.datetime(1970, 1, 1, tzinfo=_dt.UTC)).total_seconds()
 WEEK = 604800.0
-KNOT = 1852.0 / 3600.0                    # [m/s]
+KNOT = 1852.0 / 3600.0  # [m/s]
 
 
 def check_time(path: Path, lines: np.ndarray, t: np.ndarray) -> None:
@@ -31,11 +31,15 @@ def check_time(path: Path, lines: np.ndarray, t: np.ndarray) -> None:
     bad = np.nonzero(np.diff(t) <= 0)[0]
     if len(bad):
         i = int(bad[0]) + 1
-        raise DataError(path, f"time is not increasing (t = {float(t[i])} after "
-                        f"{float(t[i - 1])})", int(lines[i]))
+        raise DataError(
+            path,
+            f"time is not increasing (t = {float(t[i])} after {float(t[i - 1])})",
+            int(lines[i]),
+        )
 
 
 # -- RTKLIB -------------------------------------------------------------------------------
+
 
 def _gpst_seconds(stamp: str) -> float:
     """'YYYY/MM/DD HH:MM:SS.sss' (GPST) -> seconds since the GPS epoch."""
@@ -57,8 +61,12 @@ def read_rtklib_pos(path: Path | str) -> GnssData:
                 continue
             parts = line.split()
             if len(parts) not in (15, 16) and len(parts) < 21:
-                raise DataError(path, f"{len(parts)} fields, expected an RTKLIB llh solution "
-                                "(15 fields, or 21 and more with velocities)", lineno)
+                raise DataError(
+                    path,
+                    f"{len(parts)} fields, expected an RTKLIB llh solution "
+                    "(15 fields, or 21 and more with velocities)",
+                    lineno,
+                )
             try:
                 t = _gpst_seconds(parts[0] + " " + parts[1])
                 vals = [float(x) for x in parts[2:21]]
@@ -77,9 +85,16 @@ def read_rtklib_pos(path: Path | str) -> GnssData:
     check_time(path, np.array(lines), a[:, 0])
     # columns: t | lat lon h Q ns sdn sde sdu sdne sdeu sdun age ratio vn ve vu sdvn sdve sdvu
     #            1   2   3 4 5  6   7   8   9    10   11   12  13    14 15 16 17   18   19
-    return GnssData(a[:, 0], np.radians(a[:, 1]), np.radians(a[:, 2]), a[:, 3],
-                    a[:, [15, 14, 16]], a[:, [7, 6, 8]], a[:, [18, 17, 19]],
-                    a[:, 4].astype(int))
+    return GnssData(
+        a[:, 0],
+        np.radians(a[:, 1]),
+        np.radians(a[:, 2]),
+        a[:, 3],
+        a[:, [15, 14, 16]],
+        a[:, [7, 6, 8]],
+        a[:, [18, 17, 19]],
+        a[:, 4].astype(int),
+    )
 
 
 def read_rtklib_tag(path: Path | str) -> tuple[float, np.ndarray]:
@@ -104,8 +119,9 @@ def read_rtklib_tag(path: Path | str) -> tuple[float, np.ndarray]:
     return float(start), rec
 
 
-def imu_clock_fit(tick_s: np.ndarray, row_end: np.ndarray, tags: np.ndarray,
-                  block: float = 10.0) -> tuple[float, float, np.ndarray]:
+def imu_clock_fit(
+    tick_s: np.ndarray, row_end: np.ndarray, tags: np.ndarray, block: float = 10.0
+) -> tuple[float, float, np.ndarray]:
     """Map the IMU's own clock to the logger's clock with the time tags.
 
     tick_s: IMU tick of each row [s, from the first row]; row_end: byte position after
@@ -122,26 +138,30 @@ def imu_clock_fit(tick_s: np.ndarray, row_end: np.ndarray, tags: np.ndarray,
     blk = np.floor(tick_s / block).astype(int)
     order = np.lexsort((d, blk))
     first = np.r_[True, np.diff(blk[order]) != 0]
-    sel = order[first]                                # per block, the smallest delay
+    sel = order[first]  # per block, the smallest delay
     slope, offset = np.polyfit(tick_s[sel], d[sel], 1)
     return float(offset), float(slope), arrival
 
 
-def tagged_times(tick_s: np.ndarray, line_ends: np.ndarray, data_rows: np.ndarray,
-                 tag_path: Path) -> tuple[np.ndarray, dict]:
+def tagged_times(
+    tick_s: np.ndarray, line_ends: np.ndarray, data_rows: np.ndarray, tag_path: Path
+) -> tuple[np.ndarray, dict]:
     """GPST sample times (since the GPS epoch) of rows whose IMU tick is `tick_s` [s
     from the first row], from an RTKLIB time-tag file of the log they were written to.
     line_ends: byte position after each line as read with LF endings (CRLF detected from
     the last tag); data_rows: which lines are samples. Returns (t, notes)."""
     start, tags = read_rtklib_tag(tag_path)
     n_lines = len(line_ends)
-    if tags[-1, 1] == line_ends[-1] + n_lines:         # CRLF: one byte more per line
+    if tags[-1, 1] == line_ends[-1] + n_lines:  # CRLF: one byte more per line
         ends = line_ends + np.arange(1, n_lines + 1)
     elif tags[-1, 1] == line_ends[-1]:
         ends = line_ends
     else:
-        raise DataError(tag_path, f"last tag at byte {int(tags[-1, 1])} does not match the "
-                        f"IMU file ({int(line_ends[-1])} bytes, {n_lines} lines)")
+        raise DataError(
+            tag_path,
+            f"last tag at byte {int(tags[-1, 1])} does not match the "
+            f"IMU file ({int(line_ends[-1])} bytes, {n_lines} lines)",
+        )
     offset, drift, _ = imu_clock_fit(tick_s, ends[data_rows], tags)
     t = start + offset + tick_s * (1.0 + drift)
     return t, {"imu_clock_offset_s": offset, "imu_clock_drift_ppm": drift * 1e6}
@@ -178,8 +198,9 @@ def _nmea_tod(v: str) -> float:
     return int(v[0:2]) * 3600.0 + int(v[2:4]) * 60.0 + float(v[4:])
 
 
-def read_nmea(path: Path | str, *, leap_seconds: float = 18.0, hdop_sd: float = 2.0,
-              date: str | None = None) -> GnssData:
+def read_nmea(
+    path: Path | str, *, leap_seconds: float = 18.0, hdop_sd: float = 2.0, date: str | None = None
+) -> GnssData:
     """NMEA 0183: GGA (position, fix quality, HDOP, ellipsoidal height = altitude +
     geoid separation), RMC or VTG (speed over ground and course: horizontal velocity,
     vertical unknown), GST (position standard deviations; without it sd = HDOP x
@@ -217,8 +238,7 @@ def read_nmea(path: Path | str, *, leap_seconds: float = 18.0, hdop_sd: float = 
                         e["speed"] = float(f[7]) * KNOT
                         e["course"] = float(f[8]) if f[8] else math.nan
                     if f[9] and day is None:
-                        day = _dt.date(2000 + int(f[9][4:6]), int(f[9][2:4]),
-                                       int(f[9][0:2]))
+                        day = _dt.date(2000 + int(f[9][4:6]), int(f[9][2:4]), int(f[9][0:2]))
                 elif kind == "VTG" and len(f) >= 8 and f[1]:
                     # VTG has no time: it belongs to the latest GGA/RMC epoch
                     if epochs:
@@ -227,17 +247,18 @@ def read_nmea(path: Path | str, *, leap_seconds: float = 18.0, hdop_sd: float = 
                         e["speed"] = float(f[7]) / 3.6 if f[7] else float(f[5]) * KNOT
                 elif kind == "GST" and len(f) >= 9 and f[1] and f[6]:
                     e = epochs.setdefault(_nmea_tod(f[1]), {"line": lineno})
-                    e["sd"] = (float(f[7]), float(f[6]), float(f[8]))   # E, N, U
+                    e["sd"] = (float(f[7]), float(f[6]), float(f[8]))  # E, N, U
             except ValueError as err:
                 raise DataError(path, f"cannot parse {kind}: {err}", lineno) from None
     if day is None:
         raise DataError(path, "no date: the file has no RMC sentence (give the date)")
-    base = (_dt.datetime(day.year, day.month, day.day, tzinfo=_dt.UTC)
-            - GPS_EPOCH).total_seconds() + leap_seconds
+    base = (
+        _dt.datetime(day.year, day.month, day.day, tzinfo=_dt.UTC) - GPS_EPOCH
+    ).total_seconds() + leap_seconds
     rows = []
     prev_tod = -1.0
     day_shift = 0.0
-    for tod in sorted(epochs):          # (a log crossing midnight: times wrap)
+    for tod in sorted(epochs):  # (a log crossing midnight: times wrap)
         e = epochs[tod]
         if "lat" not in e:
             continue
@@ -245,14 +266,18 @@ def read_nmea(path: Path | str, *, leap_seconds: float = 18.0, hdop_sd: float = 
             day_shift += 86400.0
         prev_tod = tod
         sp, co = e.get("speed", math.nan), e.get("course", math.nan)
-        ve, vn = (sp * math.sin(math.radians(co)), sp * math.cos(math.radians(co))) \
-            if math.isfinite(sp) and math.isfinite(co) else (math.nan, math.nan)
+        ve, vn = (
+            (sp * math.sin(math.radians(co)), sp * math.cos(math.radians(co)))
+            if math.isfinite(sp) and math.isfinite(co)
+            else (math.nan, math.nan)
+        )
         sd = e.get("sd")
         if sd is None:
             hd = e["hdop"] * hdop_sd
             sd = (hd, hd, 2.0 * hd)
-        rows.append((base + day_shift + tod, e["lat"], e["lon"], e["h"], ve, vn, *sd, e["q"],
-                     e["line"]))
+        rows.append(
+            (base + day_shift + tod, e["lat"], e["lon"], e["h"], ve, vn, *sd, e["q"], e["line"])
+        )
     if not rows:
         raise DataError(path, "no GGA fixes")
     a = np.array(rows, dtype=float)
@@ -260,8 +285,16 @@ def read_nmea(path: Path | str, *, leap_seconds: float = 18.0, hdop_sd: float = 
     n = len(a)
     v = np.column_stack([a[:, 4], a[:, 5], np.full(n, math.nan)])
     sd_vel = np.full((n, 3), math.nan)
-    return GnssData(a[:, 0], np.radians(a[:, 1]), np.radians(a[:, 2]), a[:, 3], v,
-                    a[:, 6:9], sd_vel, a[:, 9].astype(int))
+    return GnssData(
+        a[:, 0],
+        np.radians(a[:, 1]),
+        np.radians(a[:, 2]),
+        a[:, 3],
+        v,
+        a[:, 6:9],
+        sd_vel,
+        a[:, 9].astype(int),
+    )
 
 
 def gps_week(t: float) -> int:
@@ -269,6 +302,7 @@ def gps_week(t: float) -> int:
 
 
 # -- track output -------------------------------------------------------------------------
+
 
 def _thin(t: np.ndarray, period: float) -> np.ndarray:
     keep = np.zeros(len(t), dtype=bool)
@@ -280,24 +314,44 @@ def _thin(t: np.ndarray, period: float) -> np.ndarray:
     return keep
 
 
-def write_kml(path: Path | str, t: np.ndarray, lat: np.ndarray, lon: np.ndarray,
-              h: np.ndarray, *, name: str = "ncu", period: float = 0.2) -> None:
+def write_kml(
+    path: Path | str,
+    t: np.ndarray,
+    lat: np.ndarray,
+    lon: np.ndarray,
+    h: np.ndarray,
+    *,
+    name: str = "ncu",
+    period: float = 0.2,
+) -> None:
     """A KML LineString of the track (degrees of lat/lon in rad inputs, ellipsoidal
     height written as absolute altitude), one point every `period` s."""
     k = _thin(t, period)
-    coords = "\n".join(f"{math.degrees(b):.9f},{math.degrees(a):.9f},{c:.3f}"
-                       for a, b, c in zip(lat[k], lon[k], h[k], strict=True))
+    coords = "\n".join(
+        f"{math.degrees(b):.9f},{math.degrees(a):.9f},{c:.3f}"
+        for a, b, c in zip(lat[k], lon[k], h[k], strict=True)
+    )
     Path(path).write_text(
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         '<kml xmlns="http://www.opengis.net/kml/2.2"><Document>\n'
         f"<name>{escape(name)}</name>\n<Placemark><name>{escape(name)}</name>"
         "<LineString><altitudeMode>absolute</altitudeMode><coordinates>\n"
-        f"{coords}\n</coordinates></LineString></Placemark>\n</Document></kml>\n")
+        f"{coords}\n</coordinates></LineString></Placemark>\n</Document></kml>\n"
+    )
 
 
-def write_gpx(path: Path | str, t_gpst: np.ndarray, lat: np.ndarray, lon: np.ndarray,
-              h: np.ndarray, *, week: int | None, leap_seconds: float = 18.0,
-              name: str = "ncu", period: float = 0.2) -> None:
+def write_gpx(
+    path: Path | str,
+    t_gpst: np.ndarray,
+    lat: np.ndarray,
+    lon: np.ndarray,
+    h: np.ndarray,
+    *,
+    week: int | None,
+    leap_seconds: float = 18.0,
+    name: str = "ncu",
+    period: float = 0.2,
+) -> None:
     """A GPX track (UTC times when the GPS week is known: t in GPS seconds of week)."""
     k = _thin(t_gpst, period)
     pts = []
@@ -306,10 +360,14 @@ def write_gpx(path: Path | str, t_gpst: np.ndarray, lat: np.ndarray, lon: np.nda
         if week is not None:
             utc = GPS_EPOCH + _dt.timedelta(seconds=week * WEEK + float(ti) - leap_seconds)
             tm = f"<time>{utc.strftime('%Y-%m-%dT%H:%M:%S.%f')[:-3]}Z</time>"
-        pts.append(f'<trkpt lat="{math.degrees(a):.9f}" lon="{math.degrees(b):.9f}">'
-                   f"<ele>{c:.3f}</ele>{tm}</trkpt>")
+        pts.append(
+            f'<trkpt lat="{math.degrees(a):.9f}" lon="{math.degrees(b):.9f}">'
+            f"<ele>{c:.3f}</ele>{tm}</trkpt>"
+        )
     Path(path).write_text(
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         '<gpx version="1.1" creator="ncu" xmlns="http://www.topografix.com/GPX/1/1">\n'
-        f"<trk><name>{escape(name)}</name><trkseg>\n" + "\n".join(pts)
-        + "\n</trkseg></trk>\n</gpx>\n")
+        f"<trk><name>{escape(name)}</name><trkseg>\n"
+        + "\n".join(pts)
+        + "\n</trkseg></trk>\n</gpx>\n"
+    )

@@ -18,14 +18,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-G0 = 9.80665                                  # standard gravity [m/s^2]
+G0 = 9.80665  # standard gravity [m/s^2]
 DEG = np.pi / 180.0
-DEG_PER_HOUR = DEG / 3600.0                   # [rad/s]
-DEG_PER_SQRT_HOUR = DEG / 60.0                # ARW [rad/√s]
-MPS_PER_SQRT_HOUR = 1.0 / 60.0                # VRW [m/s/√s]
-MICRO_G = 1e-6 * G0                           # [m/s^2]
-MICRO_G_PER_SQRT_HZ = 1e-6 * G0               # VRW [m/s/√s]
-DEG_PER_S_PER_SQRT_HZ = DEG                   # ARW [rad/√s]
+DEG_PER_HOUR = DEG / 3600.0  # [rad/s]
+DEG_PER_SQRT_HOUR = DEG / 60.0  # ARW [rad/√s]
+MPS_PER_SQRT_HOUR = 1.0 / 60.0  # VRW [m/s/√s]
+MICRO_G = 1e-6 * G0  # [m/s^2]
+MICRO_G_PER_SQRT_HZ = 1e-6 * G0  # VRW [m/s/√s]
+DEG_PER_S_PER_SQRT_HZ = DEG  # ARW [rad/√s]
 PPM = 1e-6
 
 
@@ -34,15 +34,15 @@ class ImuProfile:
     """Error profile of an IMU (SI units)."""
 
     name: str
-    gyro_arw: float           # white noise density [rad/√s]
-    accel_vrw: float          # white noise density [m/s/√s]
-    gyro_bias: float          # turn-on bias, 1 sigma [rad/s]
-    accel_bias: float         # turn-on bias, 1 sigma [m/s^2]
-    gyro_gm_sd: float         # in-run Gauss-Markov drift sigma [rad/s]
-    gyro_gm_tau: float        # its correlation time [s]
-    accel_gm_sd: float        # [m/s^2]
-    accel_gm_tau: float       # [s]
-    gyro_scale: float = 0.0   # scale-factor error, 1 sigma [-]
+    gyro_arw: float  # white noise density [rad/√s]
+    accel_vrw: float  # white noise density [m/s/√s]
+    gyro_bias: float  # turn-on bias, 1 sigma [rad/s]
+    accel_bias: float  # turn-on bias, 1 sigma [m/s^2]
+    gyro_gm_sd: float  # in-run Gauss-Markov drift sigma [rad/s]
+    gyro_gm_tau: float  # its correlation time [s]
+    accel_gm_sd: float  # [m/s^2]
+    accel_gm_tau: float  # [s]
+    gyro_scale: float = 0.0  # scale-factor error, 1 sigma [-]
     accel_scale: float = 0.0  # [-]
     # filter only: extra white noise per unit of the measured sample-to-sample spread
     # (trailing window sd) of the gyro / accelerometer samples. Vibration a sensor
@@ -56,20 +56,32 @@ class ImuProfile:
 # ring-laser / fibre-optic units: ~1 deg/h gyro bias, ~1 mg accelerometer bias).
 TACTICAL = ImuProfile(
     name="tactical",
-    gyro_arw=0.1 * DEG_PER_SQRT_HOUR, accel_vrw=0.05 * MPS_PER_SQRT_HOUR,
-    gyro_bias=1.0 * DEG_PER_HOUR, accel_bias=1000 * MICRO_G,
-    gyro_gm_sd=0.5 * DEG_PER_HOUR, gyro_gm_tau=3600.0,
-    accel_gm_sd=100 * MICRO_G, accel_gm_tau=3600.0,
-    gyro_scale=150 * PPM, accel_scale=300 * PPM)
+    gyro_arw=0.1 * DEG_PER_SQRT_HOUR,
+    accel_vrw=0.05 * MPS_PER_SQRT_HOUR,
+    gyro_bias=1.0 * DEG_PER_HOUR,
+    accel_bias=1000 * MICRO_G,
+    gyro_gm_sd=0.5 * DEG_PER_HOUR,
+    gyro_gm_tau=3600.0,
+    accel_gm_sd=100 * MICRO_G,
+    accel_gm_tau=3600.0,
+    gyro_scale=150 * PPM,
+    accel_scale=300 * PPM,
+)
 
 # Automotive / consumer MEMS after a factory calibration (tens of deg/h, a few mg).
 MEMS = ImuProfile(
     name="mems",
-    gyro_arw=0.3 * DEG_PER_SQRT_HOUR, accel_vrw=0.1 * MPS_PER_SQRT_HOUR,
-    gyro_bias=50 * DEG_PER_HOUR, accel_bias=5000 * MICRO_G,
-    gyro_gm_sd=10 * DEG_PER_HOUR, gyro_gm_tau=300.0,
-    accel_gm_sd=500 * MICRO_G, accel_gm_tau=300.0,
-    gyro_scale=1000 * PPM, accel_scale=1000 * PPM)
+    gyro_arw=0.3 * DEG_PER_SQRT_HOUR,
+    accel_vrw=0.1 * MPS_PER_SQRT_HOUR,
+    gyro_bias=50 * DEG_PER_HOUR,
+    accel_bias=5000 * MICRO_G,
+    gyro_gm_sd=10 * DEG_PER_HOUR,
+    gyro_gm_tau=300.0,
+    accel_gm_sd=500 * MICRO_G,
+    accel_gm_tau=300.0,
+    gyro_scale=1000 * PPM,
+    accel_scale=1000 * PPM,
+)
 
 # The default for data that states no profile: a conservative consumer / automotive
 # MEMS unit in a car (datasheet-class densities raised for an uncalibrated part, turn-on
@@ -79,12 +91,19 @@ MEMS = ImuProfile(
 # the IMU less than a measured profile would (`ncu allan` derives one from a standstill).
 GENERIC_MEMS = ImuProfile(
     name="mems-generic",
-    gyro_arw=0.01 * DEG_PER_S_PER_SQRT_HZ, accel_vrw=300 * MICRO_G_PER_SQRT_HZ,
-    gyro_bias=0.5 * DEG, accel_bias=50000 * MICRO_G,
-    gyro_gm_sd=0.01 * DEG, gyro_gm_tau=300.0,
-    accel_gm_sd=2000 * MICRO_G, accel_gm_tau=300.0,
-    gyro_scale=0.01, accel_scale=0.01,
-    gyro_vibration=1.0, accel_vibration=1.0)
+    gyro_arw=0.01 * DEG_PER_S_PER_SQRT_HZ,
+    accel_vrw=300 * MICRO_G_PER_SQRT_HZ,
+    gyro_bias=0.5 * DEG,
+    accel_bias=50000 * MICRO_G,
+    gyro_gm_sd=0.01 * DEG,
+    gyro_gm_tau=300.0,
+    accel_gm_sd=2000 * MICRO_G,
+    accel_gm_tau=300.0,
+    gyro_scale=0.01,
+    accel_scale=0.01,
+    gyro_vibration=1.0,
+    accel_vibration=1.0,
+)
 
 PROFILES = {p.name: p for p in (TACTICAL, MEMS, GENERIC_MEMS)}
 
@@ -97,19 +116,34 @@ def profile_from_dict(values: dict) -> ImuProfile:
     if unknown:
         raise ValueError(f"unknown profile keys {', '.join(sorted(unknown))}")
     v = {k: float(x) for k, x in values.items() if k != "name"}
-    required = ("gyro_arw", "accel_vrw", "gyro_bias", "accel_bias", "gyro_gm_sd",
-                "gyro_gm_tau", "accel_gm_sd", "accel_gm_tau")
+    required = (
+        "gyro_arw",
+        "accel_vrw",
+        "gyro_bias",
+        "accel_bias",
+        "gyro_gm_sd",
+        "gyro_gm_tau",
+        "accel_gm_sd",
+        "accel_gm_tau",
+    )
     missing = [k for k in required if k not in v]
     if missing:
         raise ValueError(f"missing profile keys {', '.join(missing)}")
     prof = ImuProfile(
-        name=str(values.get("name", "custom")), gyro_arw=v["gyro_arw"],
-        accel_vrw=v["accel_vrw"], gyro_bias=v["gyro_bias"], accel_bias=v["accel_bias"],
-        gyro_gm_sd=v["gyro_gm_sd"], gyro_gm_tau=v["gyro_gm_tau"],
-        accel_gm_sd=v["accel_gm_sd"], accel_gm_tau=v["accel_gm_tau"],
-        gyro_scale=v.get("gyro_scale", 0.0), accel_scale=v.get("accel_scale", 0.0),
+        name=str(values.get("name", "custom")),
+        gyro_arw=v["gyro_arw"],
+        accel_vrw=v["accel_vrw"],
+        gyro_bias=v["gyro_bias"],
+        accel_bias=v["accel_bias"],
+        gyro_gm_sd=v["gyro_gm_sd"],
+        gyro_gm_tau=v["gyro_gm_tau"],
+        accel_gm_sd=v["accel_gm_sd"],
+        accel_gm_tau=v["accel_gm_tau"],
+        gyro_scale=v.get("gyro_scale", 0.0),
+        accel_scale=v.get("accel_scale", 0.0),
         gyro_vibration=v.get("gyro_vibration", 0.0),
-        accel_vibration=v.get("accel_vibration", 0.0))
+        accel_vibration=v.get("accel_vibration", 0.0),
+    )
     for k in fields - {"name"}:
         x = getattr(prof, k)
         if not (x >= 0.0 and np.isfinite(x)):
@@ -120,8 +154,9 @@ def profile_from_dict(values: dict) -> ImuProfile:
     return prof
 
 
-def to_si(gyro, accel, *, gyro_unit: str = "rad/s", accel_unit: str = "m/s^2"
-          ) -> tuple[np.ndarray, np.ndarray]:
+def to_si(
+    gyro, accel, *, gyro_unit: str = "rad/s", accel_unit: str = "m/s^2"
+) -> tuple[np.ndarray, np.ndarray]:
     """Unit conversion before mechanization: gyro in rad/s or deg/s, accelerometer in
     m/s^2 or g (standard gravity) -> (rad/s, m/s^2)."""
     gk = {"rad/s": 1.0, "deg/s": DEG}[gyro_unit]
@@ -137,8 +172,14 @@ def correct(gyro, accel, gyro_bias, accel_bias, gyro_scale=0.0, accel_scale=0.0)
     return g, a
 
 
-def gauss_markov(n: int, dt: float, sigma: float, tau: float, rng: np.random.Generator,
-                 x0: np.ndarray | None = None) -> np.ndarray:
+def gauss_markov(
+    n: int,
+    dt: float,
+    sigma: float,
+    tau: float,
+    rng: np.random.Generator,
+    x0: np.ndarray | None = None,
+) -> np.ndarray:
     """n samples x 3 axes of a first-order Gauss-Markov process with stationary
     standard deviation sigma and correlation time tau (exact discretisation)."""
     phi = np.exp(-dt / tau)
@@ -162,16 +203,23 @@ class SensorErrors:
     accel_scale: np.ndarray
 
 
-def add_errors(w_true: np.ndarray, f_true: np.ndarray, rate: float, profile: ImuProfile,
-               rng: np.random.Generator):
+def add_errors(
+    w_true: np.ndarray,
+    f_true: np.ndarray,
+    rate: float,
+    profile: ImuProfile,
+    rng: np.random.Generator,
+):
     """Corrupt ideal samples (rad/s, m/s^2 at `rate` Hz) with the profile's errors.
     Returns (w_meas, f_meas, SensorErrors)."""
     n = len(w_true)
     dt = 1.0 / rate
-    errs = SensorErrors(rng.normal(0.0, profile.gyro_bias, 3),
-                        rng.normal(0.0, profile.accel_bias, 3),
-                        rng.normal(0.0, profile.gyro_scale, 3),
-                        rng.normal(0.0, profile.accel_scale, 3))
+    errs = SensorErrors(
+        rng.normal(0.0, profile.gyro_bias, 3),
+        rng.normal(0.0, profile.accel_bias, 3),
+        rng.normal(0.0, profile.gyro_scale, 3),
+        rng.normal(0.0, profile.accel_scale, 3),
+    )
     gm_g = gauss_markov(n, dt, profile.gyro_gm_sd, profile.gyro_gm_tau, rng)
     gm_a = gauss_markov(n, dt, profile.accel_gm_sd, profile.accel_gm_tau, rng)
     wn = rng.normal(0.0, profile.gyro_arw / np.sqrt(dt), (n, 3))

@@ -41,13 +41,28 @@ import numpy as np
 from ncu import earth
 
 N_STATES = 15
-POS = slice(0, 3)       # north, east, up [m]
-VEL = slice(3, 6)       # E, N, U [m/s]
-ATT = slice(6, 9)       # eps E, N, U [rad]
-GYRO = slice(9, 12)     # gyro drift x, y, z [rad/s]
-ACCEL = slice(12, 15)   # accelerometer bias x, y, z [m/s^2]
-STATE_NAMES = ("dN", "dE", "dU", "dvE", "dvN", "dvU", "epsE", "epsN", "epsU",
-               "dwx", "dwy", "dwz", "dfx", "dfy", "dfz")
+POS = slice(0, 3)  # north, east, up [m]
+VEL = slice(3, 6)  # E, N, U [m/s]
+ATT = slice(6, 9)  # eps E, N, U [rad]
+GYRO = slice(9, 12)  # gyro drift x, y, z [rad/s]
+ACCEL = slice(12, 15)  # accelerometer bias x, y, z [m/s^2]
+STATE_NAMES = (
+    "dN",
+    "dE",
+    "dU",
+    "dvE",
+    "dvN",
+    "dvU",
+    "epsE",
+    "epsN",
+    "epsU",
+    "dwx",
+    "dwy",
+    "dwz",
+    "dfx",
+    "dfy",
+    "dfz",
+)
 
 # position rows are ordered (north, east, up); ENU vectors map to them with this
 NEU_FROM_ENU = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
@@ -55,8 +70,9 @@ NEU_FROM_ENU = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
 Inverse = Callable[[np.ndarray], np.ndarray]
 
 
-def system_matrix(lat: float, h: float, v_enu, c_bl, f_enu, tau_gyro, tau_accel,
-                  out: np.ndarray | None = None) -> np.ndarray:
+def system_matrix(
+    lat: float, h: float, v_enu, c_bl, f_enu, tau_gyro, tau_accel, out: np.ndarray | None = None
+) -> np.ndarray:
     """F (15x15) of the error dynamics at the current navigation state (eqs. 2.30–2.35).
 
     c_bl: C_b^l; f_enu: specific force in ENU [m/s^2]; tau_*: Gauss-Markov correlation
@@ -116,8 +132,9 @@ def gnss_position_h(c_bl: np.ndarray, lever: np.ndarray) -> np.ndarray:
     return H
 
 
-def nhc_measurement(c_bl: np.ndarray, v_enu: np.ndarray, w_b: np.ndarray, rows: np.ndarray,
-                    levers: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def nhc_measurement(
+    c_bl: np.ndarray, v_enu: np.ndarray, w_b: np.ndarray, rows: np.ndarray, levers: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """Non-holonomic pseudo-measurement: predicted y and H for zero velocity of the
     vehicle point l_r along the vehicle axis c_r (rows of C_b^v), one row each:
     y_r = c_r (C_l^b v + omega × l_r), H_v = c_r C_l^b, H_eps = -c_r C_l^b [v×],
@@ -125,9 +142,18 @@ def nhc_measurement(c_bl: np.ndarray, v_enu: np.ndarray, w_b: np.ndarray, rows: 
     c_lb = c_bl.T
     vb = c_lb @ v_enu
     wx, wy, wz = (float(a) for a in w_b)
-    y = np.array([r @ (vb + np.array([wy * lv[2] - wz * lv[1], wz * lv[0] - wx * lv[2],
-                                      wx * lv[1] - wy * lv[0]]))
-                  for r, lv in zip(rows, levers, strict=True)])
+    y = np.array(
+        [
+            r
+            @ (
+                vb
+                + np.array(
+                    [wy * lv[2] - wz * lv[1], wz * lv[0] - wx * lv[2], wx * lv[1] - wy * lv[0]]
+                )
+            )
+            for r, lv in zip(rows, levers, strict=True)
+        ]
+    )
     rc = rows @ c_lb
     H = np.zeros((len(rows), N_STATES))
     H[:, VEL] = rc
@@ -150,8 +176,9 @@ def transition(F: np.ndarray, dt: float, *, order: int = 2) -> np.ndarray:
     return phi
 
 
-def noise_density(gyro_arw, accel_vrw, gyro_bias_sd, gyro_tau, accel_bias_sd,
-                  accel_tau) -> np.ndarray:
+def noise_density(
+    gyro_arw, accel_vrw, gyro_bias_sd, gyro_tau, accel_bias_sd, accel_tau
+) -> np.ndarray:
     """Diagonal of the continuous process noise spectral density Q_c (15): white
     accelerometer noise drives the velocity errors (VRW^2), white gyro noise the
     attitude errors (ARW^2), the Gauss-Markov drivers 2 sigma^2 / tau the sensor error
@@ -183,8 +210,14 @@ def innovation_covariance(P: np.ndarray, H: np.ndarray, R: np.ndarray) -> np.nda
     return 0.5 * (S + S.T)
 
 
-def update(P: np.ndarray, y: np.ndarray, H: np.ndarray, R: np.ndarray, inv: Inverse,
-           S_inv: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+def update(
+    P: np.ndarray,
+    y: np.ndarray,
+    H: np.ndarray,
+    R: np.ndarray,
+    inv: Inverse,
+    S_inv: np.ndarray | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
     """Measurement update with the innovation y = h(x_computed) - z (the predicted
     error state is zero in closed loop): K = P Hᵀ S⁻¹ (eq. 2.41, S⁻¹ from `inv`),
     dx = K y (eq. 2.42), Joseph form P = (I - K H) P (I - K H)ᵀ + K R Kᵀ (eq. 2.43).

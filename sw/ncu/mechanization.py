@@ -52,8 +52,25 @@ class Strapdown:
     (radii, gravity, Earth rate) are refreshed every step from the current position.
     """
 
-    __slots__ = ("dtype", "lat0", "lon0", "dlat", "dlon", "h", "ve", "vn", "vu",
-                 "q0", "q1", "q2", "q3", "_f", "_c_lat", "_c_lon", "_c_h")
+    __slots__ = (
+        "dtype",
+        "lat0",
+        "lon0",
+        "dlat",
+        "dlon",
+        "h",
+        "ve",
+        "vn",
+        "vu",
+        "q0",
+        "q1",
+        "q2",
+        "q3",
+        "_f",
+        "_c_lat",
+        "_c_lon",
+        "_c_h",
+    )
 
     def __init__(self, lat: float, lon: float, h: float, v_enu, q, dtype=np.float64):
         self.dtype = np.dtype(dtype)
@@ -156,8 +173,11 @@ class Strapdown:
         rm = rn * (1.0 - _E2) / w
         h = self.h
         s2 = sl * sl
-        g = f(_G[0] * (1.0 + _G[1] * s2 + _G[2] * s2 * s2)
-              + (_G[3] + _G[4] * s2) * float(h) + _G[5] * float(h) ** 2)
+        g = f(
+            _G[0] * (1.0 + _G[1] * s2 + _G[2] * s2 * s2)
+            + (_G[3] + _G[4] * s2) * float(h)
+            + _G[5] * float(h) ** 2
+        )
         rmh, rnh = f(rm) + h, f(rn) + h
         ve, vn, vu = self.ve, self.vn, self.vu
         wie_n, wie_u = f(_WE * cl), f(_WE * sl)
@@ -190,7 +210,7 @@ class Strapdown:
         n1 = a * r1 + b * r0 + c * r3 - d * r2
         n2 = a * r2 - b * r3 + c * r0 + d * r1
         n3 = a * r3 + b * r2 - c * r1 + d * r0
-        s = 1.5 - 0.5 * (n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)    # first-order renorm
+        s = 1.5 - 0.5 * (n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)  # first-order renorm
         self.q0, self.q1, self.q2, self.q3 = n0 * s, n1 * s, n2 * s, n3 * s
         # specific force at mid-interval: f + 1/2 dtheta × f, then to ENU (eq. 2.23)
         mx = fx + 0.5 * (ty * fz - tz * fy)
@@ -234,8 +254,8 @@ class NavState:
     lat: float
     lon: float
     h: float
-    v: np.ndarray          # ENU [m/s]
-    q: np.ndarray          # C_b^l quaternion
+    v: np.ndarray  # ENU [m/s]
+    q: np.ndarray  # C_b^l quaternion
 
 
 def mechanize_3d(state: NavState, w_ib, f_ib, dt, *, dtype=np.float64) -> NavState:
@@ -256,8 +276,8 @@ class NavState2D:
     lat: float
     lon: float
     h: float
-    speed: float        # along the body y axis [m/s]
-    azimuth: float      # clockwise from north [rad]
+    speed: float  # along the body y axis [m/s]
+    azimuth: float  # clockwise from north [rad]
 
 
 def mechanize_2d(state: NavState2D, wz, fy, dt) -> NavState2D:
@@ -273,8 +293,8 @@ def mechanize_2d(state: NavState2D, wz, fy, dt) -> NavState2D:
         ve_old, vn_old = v * math.sin(az), v * math.cos(az)
         # eq. 2.13: dA/dt = -(wz - we sin(phi) - vE tan(phi)/(N+h))
         az += -(w - _WE * math.sin(lat) - ve_old * math.tan(lat) / (n + h)) * d
-        v += a * d                                          # eq. 2.14
-        ve, vn = v * math.sin(az), v * math.cos(az)         # eq. 2.15
-        lat += 0.5 * (vn_old + vn) * d / (m + h)            # eq. 2.16
+        v += a * d  # eq. 2.14
+        ve, vn = v * math.sin(az), v * math.cos(az)  # eq. 2.15
+        lat += 0.5 * (vn_old + vn) * d / (m + h)  # eq. 2.16
         lon += 0.5 * (ve_old + ve) * d / ((n + h) * math.cos(lat))
     return NavState2D(lat, lon, h, v, az)

@@ -40,11 +40,9 @@ def _series(text: str) -> tuple[float, float, float | None, float]:
     try:
         vals = [float(x) for x in parts]
     except ValueError:
-        raise UserError(f"--outage-series {text!r}: expected LEN[:T0[:PERIOD[:MARGIN]]]"
-                        ) from None
+        raise UserError(f"--outage-series {text!r}: expected LEN[:T0[:PERIOD[:MARGIN]]]") from None
     if not 1 <= len(vals) <= 4 or vals[0] <= 0:
-        raise UserError(f"--outage-series {text!r}: expected LEN[:T0[:PERIOD[:MARGIN]]], "
-                        "LEN > 0")
+        raise UserError(f"--outage-series {text!r}: expected LEN[:T0[:PERIOD[:MARGIN]]], LEN > 0")
     ln = vals[0]
     t0 = vals[1] if len(vals) > 1 else 40.0
     period = vals[2] if len(vals) > 2 else None
@@ -63,8 +61,7 @@ def _levels(text: str) -> dict:
         except ValueError:
             raise UserError(f"--denoise-levels {text!r}: expected e.g. wx=3,fz=5") from None
         if name.strip() not in CHANNELS or not 0 <= levels[name.strip()] <= 5:
-            raise UserError(f"--denoise-levels: channel one of {', '.join(CHANNELS)}, "
-                            "levels 0..5")
+            raise UserError(f"--denoise-levels: channel one of {', '.join(CHANNELS)}, levels 0..5")
     return levels
 
 
@@ -73,14 +70,12 @@ def load_dataset(args: argparse.Namespace):
     from ncu import data, simulate
 
     if getattr(args, "scenario", None):
-        return simulate.SCENARIOS[args.scenario](), simulate.SCENARIO_OUTAGES.get(
-            args.scenario, [])
+        return simulate.SCENARIOS[args.scenario](), simulate.SCENARIO_OUTAGES.get(args.scenario, [])
     settings: dict = {}
     try:
         for text in getattr(args, "set", None) or []:
             settings = data.merge_settings(settings, data.parse_override(text))
-        return data.load(Path(args.data), settings or None,
-                         getattr(args, "config", None)), []
+        return data.load(Path(args.data), settings or None, getattr(args, "config", None)), []
     except ValueError as err:
         raise UserError(str(err)) from None
     except data.DataError as err:
@@ -90,20 +85,27 @@ def load_dataset(args: argparse.Namespace):
 def _config(args: argparse.Namespace):
     from ncu import nav
 
-    cfg = nav.NavConfig(precision=args.precision, constraints=not args.no_constraints,
-                        gate=not args.no_gate)
+    cfg = nav.NavConfig(
+        precision=args.precision, constraints=not args.no_constraints, gate=not args.no_gate
+    )
     if args.no_mounting_estimate:
         cfg = replace(cfg, estimate_mounting=False)
     if args.profile:
         from ncu.imu import PROFILES
 
         if args.profile not in PROFILES:
-            raise UserError(f"--profile {args.profile!r}: one of {', '.join(PROFILES)} (or "
-                            "[profile] in nav.toml)")
+            raise UserError(
+                f"--profile {args.profile!r}: one of {', '.join(PROFILES)} (or "
+                "[profile] in nav.toml)"
+            )
         cfg = replace(cfg, profile=args.profile)
     if args.denoise:
-        cfg = replace(cfg, denoise=nav.Denoise(levels=_levels(args.denoise_levels or ""),
-                                               model=args.denoise_model))
+        cfg = replace(
+            cfg,
+            denoise=nav.Denoise(
+                levels=_levels(args.denoise_levels or ""), model=args.denoise_model
+            ),
+        )
     return cfg
 
 
@@ -117,8 +119,7 @@ def _nav(args: argparse.Namespace) -> int:
     span = float(ds.gnss.t[-1] - ds.gnss.t[0])
     for text in args.outage_series or []:
         ln, t0, period, margin = _series(text)
-        outages += nav.outage_series(ln, start=t0, period=period, end_margin=margin,
-                                     span=span)
+        outages += nav.outage_series(ln, start=t0, period=period, end_margin=margin, span=span)
     if not args.outage and not args.outage_series:
         outages = list(default_outages)
     outages.sort()
@@ -136,8 +137,9 @@ def _nav(args: argparse.Namespace) -> int:
     summary = nav.summarize(res, ds, outages)
     if args.compare_precision:
         other = "float64" if args.precision == "float32" else "float32"
-        res2 = nav.run(ds, replace(cfg, precision=other, smooth=False), outages,
-                       gnss_rate=args.gnss_rate)
+        res2 = nav.run(
+            ds, replace(cfg, precision=other, smooth=False), outages, gnss_rate=args.gnss_rate
+        )
         summary["precision_difference"] = nav.precision_difference(res, res2)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -167,9 +169,14 @@ def _eval(args: argparse.Namespace) -> int:
         raise UserError(f"--lengths {args.lengths!r}: e.g. 15,20") from None
     if not 0.1 <= args.split <= 0.9:
         raise UserError("--split: a fraction of the data between 0.1 and 0.9")
-    plan = nav.EvalPlan(lengths=lengths, split=args.split, mc_step=args.mc_step,
-                        gnss_rate=args.gnss_rate, smooth=not args.no_smooth,
-                        calibrate=not args.no_calibrate)
+    plan = nav.EvalPlan(
+        lengths=lengths,
+        split=args.split,
+        mc_step=args.mc_step,
+        gnss_rate=args.gnss_rate,
+        smooth=not args.no_smooth,
+        calibrate=not args.no_calibrate,
+    )
     try:
         rep = nav.evaluate(ds, _config(args), plan)
     except ValueError as err:
@@ -189,24 +196,29 @@ def _allan(args: argparse.Namespace) -> int:
     t0 = float(ds.gnss.t[0])
     until = None if args.until is None else t0 + args.until
     try:
-        prof, rep = allan.profile_from_standstills(ds, until, name=args.name,
-                                                   min_length=args.min_length)
+        prof, rep = allan.profile_from_standstills(
+            ds, until, name=args.name, min_length=args.min_length
+        )
     except ValueError as err:
         raise UserError(f"{ds.name}: {err}") from None
-    prof = replace(prof, gyro_vibration=args.gyro_vibration,
-                   accel_vibration=args.accel_vibration)
+    prof = replace(prof, gyro_vibration=args.gyro_vibration, accel_vibration=args.accel_vibration)
     rep["profile"] = data.profile_settings(prof)
     text = data.toml_text({"profile": data.profile_settings(prof)})
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         Path(args.out).write_text(
             f"# ncu allan --data {args.data}: from the standstills "
-            + ", ".join(f"{a:.1f}+{ln:.1f} s" for a, ln in rep["segments"]) + "\n" + text)
+            + ", ".join(f"{a:.1f}+{ln:.1f} s" for a, ln in rep["segments"])
+            + "\n"
+            + text
+        )
     for ch in ("gyro", "accel"):
         for i, a in enumerate(rep[ch]["axes"]):
-            print(f"{ch} {'xyz'[i]}: random walk {a['random_walk']:.3g}, bias instability "
-                  f"{a['bias_instability']:.3g} at tau {a['floor_tau_s']:.1f} s"
-                  + ("" if a["floor_reached"] else " (floor not reached: upper bound)"))
+            print(
+                f"{ch} {'xyz'[i]}: random walk {a['random_walk']:.3g}, bias instability "
+                f"{a['bias_instability']:.3g} at tau {a['floor_tau_s']:.1f} s"
+                + ("" if a["floor_reached"] else " (floor not reached: upper bound)")
+            )
     print(text, end="")
     if args.out:
         print(f"wrote {args.out}")
@@ -226,19 +238,21 @@ def _check(args: argparse.Namespace) -> int:
     if not 0 < until <= span:
         raise UserError(f"--until {until:g}: between 0 and {span:.1f} s (the GNSS span)")
     head = truncate(ds, t0 + until)
-    report = {"window_s": [0.0, until],
-              "imu_axes": calibration.imu_axes(head),
-              "imu_time_offset_residual": calibration.imu_time_offset(head),
-              "gnss_velocity_delay_s": calibration.gnss_velocity_delay(head),
-              "mounting": calibration.mounting(head),
-              "mounting_used": {
-                  "misalignment_deg": [math.degrees(x) for x in ds.mounting.misalignment],
-                  "lever_nhc_m": list(ds.mounting.lever_nhc),
-                  "lever_nhc_vertical_m": ds.mounting.lever_nhc_vertical,
-                  "lever_gnss_m": list(ds.mounting.lever_gnss),
-                  "gnss_vel_window_s": ds.gnss_vel_window},
-              "innovations_1hz": calibration.innovation_consistency(head, 1.0,
-                                                                    constraints=False)}
+    report = {
+        "window_s": [0.0, until],
+        "imu_axes": calibration.imu_axes(head),
+        "imu_time_offset_residual": calibration.imu_time_offset(head),
+        "gnss_velocity_delay_s": calibration.gnss_velocity_delay(head),
+        "mounting": calibration.mounting(head),
+        "mounting_used": {
+            "misalignment_deg": [math.degrees(x) for x in ds.mounting.misalignment],
+            "lever_nhc_m": list(ds.mounting.lever_nhc),
+            "lever_nhc_vertical_m": ds.mounting.lever_nhc_vertical,
+            "lever_gnss_m": list(ds.mounting.lever_gnss),
+            "gnss_vel_window_s": ds.gnss_vel_window,
+        },
+        "innovations_1hz": calibration.innovation_consistency(head, 1.0, constraints=False),
+    }
     text = json.dumps(report, indent=1)
     if args.out:
         Path(args.out).mkdir(parents=True, exist_ok=True)
@@ -252,95 +266,166 @@ def _add_source(p: argparse.ArgumentParser, scenario: bool = True) -> None:
 
     src = p.add_mutually_exclusive_group(required=True)
     if scenario:
-        src.add_argument("--scenario", choices=sorted(SCENARIOS),
-                         help="built-in simulated drive (kingston: the thesis setting)")
-    src.add_argument("--data", metavar="DIR",
-                     help="data folder: a nav.toml naming its files, or the generic CSV "
-                     "(imu.csv, gnss.csv, truth.csv) without one (docs/navigation.md)")
+        src.add_argument(
+            "--scenario",
+            choices=sorted(SCENARIOS),
+            help="built-in simulated drive (kingston: the thesis setting)",
+        )
+    src.add_argument(
+        "--data",
+        metavar="DIR",
+        help="data folder: a nav.toml naming its files, or the generic CSV "
+        "(imu.csv, gnss.csv, truth.csv) without one (docs/navigation.md)",
+    )
     p.add_argument("--config", metavar="FILE", help="settings file instead of DIR/nav.toml")
-    p.add_argument("--set", action="append", metavar="TABLE.KEY=VALUE",
-                   help="override a nav.toml value (TOML syntax), e.g. imu.time_offset=-0.1")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="TABLE.KEY=VALUE",
+        help="override a nav.toml value (TOML syntax), e.g. imu.time_offset=-0.1",
+    )
 
 
 def _add_filter(p: argparse.ArgumentParser) -> None:
     p.add_argument("--gnss-rate", type=float, metavar="HZ", help="thin the GNSS to this rate")
     p.add_argument("--precision", choices=["float64", "float32"], default="float64")
     p.add_argument("--profile", help="IMU profile name instead of the data set's")
-    p.add_argument("--no-mounting-estimate", action="store_true",
-                   help="keep the mounting fixed (no online pitch/azimuth states)")
+    p.add_argument(
+        "--no-mounting-estimate",
+        action="store_true",
+        help="keep the mounting fixed (no online pitch/azimuth states)",
+    )
     p.add_argument("--denoise", action="store_true", help="wavelet de-noising of the IMU")
-    p.add_argument("--denoise-model", choices=["float", "fixed"], default="float",
-                   help="float reference or the bit-true model of dwt_db5_pipeline")
-    p.add_argument("--denoise-levels", metavar="CH=J,...",
-                   help="levels per channel (wx wy wz fx fy fz; 0 = off); default the "
-                   "thesis': 3 for wx, wy, fz, 5 for fx, fy, wz")
-    p.add_argument("--no-constraints", action="store_true",
-                   help="the plain thesis filter: no NHC / ZUPT pseudo-measurements")
+    p.add_argument(
+        "--denoise-model",
+        choices=["float", "fixed"],
+        default="float",
+        help="float reference or the bit-true model of dwt_db5_pipeline",
+    )
+    p.add_argument(
+        "--denoise-levels",
+        metavar="CH=J,...",
+        help="levels per channel (wx wy wz fx fy fz; 0 = off); default the "
+        "thesis': 3 for wx, wy, fz, 5 for fx, fy, wz",
+    )
+    p.add_argument(
+        "--no-constraints",
+        action="store_true",
+        help="the plain thesis filter: no NHC / ZUPT pseudo-measurements",
+    )
     p.add_argument("--no-gate", action="store_true", help="no GNSS innovation test")
 
 
 def register(sub) -> None:
-    p = sub.add_parser("nav", help="GNSS/INS navigation run: solution, figures, summary",
-                       description="GNSS/INS navigation with the closed-loop Kalman filter "
-                       "(DESIGN.md §5). Outage times are seconds after the first GNSS "
-                       "epoch.")
+    p = sub.add_parser(
+        "nav",
+        help="GNSS/INS navigation run: solution, figures, summary",
+        description="GNSS/INS navigation with the closed-loop Kalman filter "
+        "(DESIGN.md §5). Outage times are seconds after the first GNSS "
+        "epoch.",
+    )
     _add_source(p)
-    p.add_argument("--outage", action="append", metavar="T0:LEN",
-                   help="withhold GNSS for LEN s from T0 (repeatable)")
-    p.add_argument("--outage-series", action="append", metavar="LEN[:T0[:PERIOD[:MARGIN]]]",
-                   help="outages of LEN s from T0 (40) every PERIOD (3 LEN) s, none in the "
-                   "last MARGIN (30) s")
+    p.add_argument(
+        "--outage",
+        action="append",
+        metavar="T0:LEN",
+        help="withhold GNSS for LEN s from T0 (repeatable)",
+    )
+    p.add_argument(
+        "--outage-series",
+        action="append",
+        metavar="LEN[:T0[:PERIOD[:MARGIN]]]",
+        help="outages of LEN s from T0 (40) every PERIOD (3 LEN) s, none in the last MARGIN (30) s",
+    )
     _add_filter(p)
-    p.add_argument("--smooth", action="store_true",
-                   help="also the RTS smoother (post-processing): summary 'smoothed', "
-                   "solution_smoothed.csv")
-    p.add_argument("--compare-precision", action="store_true",
-                   help="also run the other precision and report the position difference")
+    p.add_argument(
+        "--smooth",
+        action="store_true",
+        help="also the RTS smoother (post-processing): summary 'smoothed', solution_smoothed.csv",
+    )
+    p.add_argument(
+        "--compare-precision",
+        action="store_true",
+        help="also run the other precision and report the position difference",
+    )
     p.add_argument("--out", default=str(DEFAULT_OUT), metavar="DIR")
     p.add_argument("--no-plots", action="store_true")
-    p.add_argument("--progress", action="store_true",
-                   help="progress bar on stderr (default: only on a terminal)")
+    p.add_argument(
+        "--progress",
+        action="store_true",
+        help="progress bar on stderr (default: only on a terminal)",
+    )
     p.set_defaults(func=_nav)
 
-    p = sub.add_parser("eval", help="evaluation protocol: parameters from the first part, "
-                       "outages (series + Monte-Carlo over starts) in the rest",
-                       description="Every parameter the run uses is estimated from the "
-                       "data before the split (IMU time shift, mounting) or taken from the "
-                       "data set's settings; outages of each length in the rest: the "
-                       "series every 3 L and a Monte-Carlo over start times; causal filter "
-                       "and RTS smoother; NEES of position and velocity.")
+    p = sub.add_parser(
+        "eval",
+        help="evaluation protocol: parameters from the first part, "
+        "outages (series + Monte-Carlo over starts) in the rest",
+        description="Every parameter the run uses is estimated from the "
+        "data before the split (IMU time shift, mounting) or taken from the "
+        "data set's settings; outages of each length in the rest: the "
+        "series every 3 L and a Monte-Carlo over start times; causal filter "
+        "and RTS smoother; NEES of position and velocity.",
+    )
     _add_source(p, scenario=False)
     _add_filter(p)
     p.set_defaults(gnss_rate=1.0)
     p.add_argument("--lengths", default="15,20", help="outage lengths [s] (default 15,20)")
-    p.add_argument("--split", type=float, default=0.5,
-                   help="fraction of the data for the parameters (default 0.5)")
+    p.add_argument(
+        "--split",
+        type=float,
+        default=0.5,
+        help="fraction of the data for the parameters (default 0.5)",
+    )
     p.add_argument("--mc-step", type=float, default=5.0, help="Monte-Carlo start step [s]")
     p.add_argument("--no-smooth", action="store_true", help="skip the smoother")
-    p.add_argument("--no-calibrate", action="store_true",
-                   help="take time offset and mounting from the settings as they are")
+    p.add_argument(
+        "--no-calibrate",
+        action="store_true",
+        help="take time offset and mounting from the settings as they are",
+    )
     p.add_argument("--out", default="out/eval", metavar="DIR")
     p.set_defaults(func=_eval)
 
-    p = sub.add_parser("allan", help="IMU error profile from the Allan deviation of the "
-                       "data's standstills")
+    p = sub.add_parser(
+        "allan", help="IMU error profile from the Allan deviation of the data's standstills"
+    )
     _add_source(p, scenario=False)
-    p.add_argument("--until", type=float, metavar="S",
-                   help="only standstills before S seconds after the first GNSS epoch")
+    p.add_argument(
+        "--until",
+        type=float,
+        metavar="S",
+        help="only standstills before S seconds after the first GNSS epoch",
+    )
     p.add_argument("--min-length", type=float, default=5.0, help="shortest standstill [s]")
     p.add_argument("--name", default="allan", help="profile name")
-    p.add_argument("--gyro-vibration", type=float, default=1.0,
-                   help="white noise per unit of measured gyro spread (default 1)")
-    p.add_argument("--accel-vibration", type=float, default=1.0,
-                   help="the same for the accelerometers (default 1)")
+    p.add_argument(
+        "--gyro-vibration",
+        type=float,
+        default=1.0,
+        help="white noise per unit of measured gyro spread (default 1)",
+    )
+    p.add_argument(
+        "--accel-vibration",
+        type=float,
+        default=1.0,
+        help="the same for the accelerometers (default 1)",
+    )
     p.add_argument("--out", metavar="FILE", help="write the [profile] table (TOML)")
     p.set_defaults(func=_allan)
 
-    p = sub.add_parser("nav-check", help="check IMU axes, time offset and mounting "
-                       "against a data set, on the data before a time limit")
+    p = sub.add_parser(
+        "nav-check",
+        help="check IMU axes, time offset and mounting "
+        "against a data set, on the data before a time limit",
+    )
     _add_source(p)
-    p.add_argument("--until", type=float, metavar="S",
-                   help="use the data up to S s after the first GNSS epoch only (default: "
-                   "the first half; never the evaluated outages)")
+    p.add_argument(
+        "--until",
+        type=float,
+        metavar="S",
+        help="use the data up to S s after the first GNSS epoch only (default: "
+        "the first half; never the evaluated outages)",
+    )
     p.add_argument("--out", metavar="DIR", help="also write DIR/check.json")
     p.set_defaults(func=_check)

@@ -23,8 +23,14 @@ OUTAGE_COLOR = "#d62728"
 
 def _shade(ax, res: navigate.NavResult, t0: float) -> None:
     for i, (a, b) in enumerate(res.outages):
-        ax.axvspan(a - t0, b - t0, color=OUTAGE_COLOR, alpha=0.12, lw=0,
-                   label="GNSS outage" if i == 0 else None)
+        ax.axvspan(
+            a - t0,
+            b - t0,
+            color=OUTAGE_COLOR,
+            alpha=0.12,
+            lw=0,
+            label="GNSS outage" if i == 0 else None,
+        )
 
 
 def _reference_enu(ds: Dataset, lat0: float, lon0: float, h0: float):
@@ -44,8 +50,13 @@ def trajectory(res: navigate.NavResult, ds: Dataset, path: Path) -> None:
     for i, (a, b) in enumerate(res.outages):
         m = (res.t >= a) & (res.t < b)
         if m.any():
-            ax.plot(sol[m, 0], sol[m, 1], color=OUTAGE_COLOR, lw=1.8,
-                    label="solution in outages" if i == 0 else None)
+            ax.plot(
+                sol[m, 0],
+                sol[m, 1],
+                color=OUTAGE_COLOR,
+                lw=1.8,
+                label="solution in outages" if i == 0 else None,
+            )
             ax.annotate(str(i + 1), sol[m][0, :2], fontsize=8, color=OUTAGE_COLOR)
     ax.plot(*sol[0, :2], "k^", label="start")
     ax.set_xlabel("east [m]")
@@ -81,8 +92,10 @@ def position_error(res: navigate.NavResult, ds: Dataset, summary: dict, path: Pa
     axs[2].grid(alpha=0.3, which="both")
     axs[2].legend(fontsize=8, loc="upper left")
     mm = summary.get("mean_max_horizontal_error_m")
-    axs[0].set_title(f"Position error: {ds.name}" +
-                     (f" — mean of the outage maxima {mm:.2f} m" if mm is not None else ""))
+    axs[0].set_title(
+        f"Position error: {ds.name}"
+        + (f" — mean of the outage maxima {mm:.2f} m" if mm is not None else "")
+    )
     fig.tight_layout()
     fig.savefig(path, dpi=120)
     plt.close(fig)
@@ -122,10 +135,12 @@ def attitude_and_biases(res: navigate.NavResult, ds: Dataset, path: Path) -> Non
     axs[1].plot(res.t - t0, np.degrees(np.unwrap(res.rpy[:, 2])), lw=0.8)
     axs[1].set_ylabel("azimuth [deg]\n(unwrapped)")
     for i, name in enumerate("xyz"):
-        axs[2].plot(res.bias_t - t0, np.degrees(res.gyro_bias[:, i]) * 3600, lw=0.8,
-                    label=f"gyro {name}")
-        axs[3].plot(res.bias_t - t0, res.accel_bias[:, i] / 9.80665e-3, lw=0.8,
-                    label=f"accel {name}")
+        axs[2].plot(
+            res.bias_t - t0, np.degrees(res.gyro_bias[:, i]) * 3600, lw=0.8, label=f"gyro {name}"
+        )
+        axs[3].plot(
+            res.bias_t - t0, res.accel_bias[:, i] / 9.80665e-3, lw=0.8, label=f"accel {name}"
+        )
     axs[2].set_ylabel("gyro drift [deg/h]")
     axs[3].set_ylabel("accel bias [mg]")
     for ax in axs:
@@ -140,16 +155,19 @@ def attitude_and_biases(res: navigate.NavResult, ds: Dataset, path: Path) -> Non
     plt.close(fig)
 
 
-def denoise(ds: Dataset, w_dn: np.ndarray, f_dn: np.ndarray, path: Path,
-            span: float = 10.0) -> None:
+def denoise(
+    ds: Dataset, w_dn: np.ndarray, f_dn: np.ndarray, path: Path, span: float = 10.0
+) -> None:
     """Raw against de-noised samples over `span` seconds for the yaw rate and the
     forward specific force, and their power spectral densities (figs. 4.9–4.11)."""
     t = ds.imu.t
     fs = 1.0 / float(np.median(np.diff(t)))
     k0 = int(np.searchsorted(t, t[0] + 0.5 * (t[-1] - t[0])))
     k1 = min(len(t), k0 + int(span * fs))
-    chans = [("wz [deg/s]", np.degrees(ds.imu.w[:, 2]), np.degrees(w_dn[:, 2])),
-             ("fy [m/s^2]", ds.imu.f[:, 1], f_dn[:, 1])]
+    chans = [
+        ("wz [deg/s]", np.degrees(ds.imu.w[:, 2]), np.degrees(w_dn[:, 2])),
+        ("fy [m/s^2]", ds.imu.f[:, 1], f_dn[:, 1]),
+    ]
     fig, axs = plt.subplots(2, 2, figsize=(12, 7))
     for row, (name, raw, den) in enumerate(chans):
         axs[row, 0].plot(t[k0:k1] - t[0], raw[k0:k1], color="0.6", lw=0.8, label="raw")
@@ -171,12 +189,17 @@ def denoise(ds: Dataset, w_dn: np.ndarray, f_dn: np.ndarray, path: Path,
     plt.close(fig)
 
 
-def all_figures(res: navigate.NavResult, ds: Dataset, summary: dict, out: Path,
-                denoised: bool) -> list[Path]:
+def all_figures(
+    res: navigate.NavResult, ds: Dataset, summary: dict, out: Path, denoised: bool
+) -> list[Path]:
     """Write every figure of a run into `out`; returns the paths."""
     out = Path(out)
-    paths = [out / "trajectory.png", out / "position_error.png", out / "velocity.png",
-             out / "attitude.png"]
+    paths = [
+        out / "trajectory.png",
+        out / "position_error.png",
+        out / "velocity.png",
+        out / "attitude.png",
+    ]
     trajectory(res, ds, paths[0])
     position_error(res, ds, summary, paths[1])
     velocity(res, ds, paths[2])

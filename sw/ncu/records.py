@@ -27,9 +27,9 @@ class DataError(Exception):
 
 @dataclass(frozen=True)
 class ImuData:
-    t: np.ndarray             # [N] s
-    w: np.ndarray             # [N,3] rad/s, body frame
-    f: np.ndarray             # [N,3] m/s^2, body frame
+    t: np.ndarray  # [N] s
+    w: np.ndarray  # [N,3] rad/s, body frame
+    f: np.ndarray  # [N,3] m/s^2, body frame
 
     def __len__(self) -> int:
         return len(self.t)
@@ -37,31 +37,35 @@ class ImuData:
 
 @dataclass(frozen=True)
 class GnssData:
-    t: np.ndarray             # [M] s
-    lat: np.ndarray           # [M] rad
-    lon: np.ndarray           # [M] rad
-    h: np.ndarray             # [M] m (ellipsoidal)
-    v: np.ndarray             # [M,3] ENU m/s, NaN where the receiver gave none
-    sd_pos: np.ndarray        # [M,3] E, N, U 1-sigma [m], NaN where unknown
-    sd_vel: np.ndarray        # [M,3] [m/s], NaN where unknown
-    quality: np.ndarray       # [M] int, Q_* (0 unknown)
+    t: np.ndarray  # [M] s
+    lat: np.ndarray  # [M] rad
+    lon: np.ndarray  # [M] rad
+    h: np.ndarray  # [M] m (ellipsoidal)
+    v: np.ndarray  # [M,3] ENU m/s, NaN where the receiver gave none
+    sd_pos: np.ndarray  # [M,3] E, N, U 1-sigma [m], NaN where unknown
+    sd_vel: np.ndarray  # [M,3] [m/s], NaN where unknown
+    quality: np.ndarray  # [M] int, Q_* (0 unknown)
 
     def __len__(self) -> int:
         return len(self.t)
 
     def select(self, mask: np.ndarray) -> GnssData:
-        return GnssData(*(getattr(self, k)[mask] for k in
-                          ("t", "lat", "lon", "h", "v", "sd_pos", "sd_vel", "quality")))
+        return GnssData(
+            *(
+                getattr(self, k)[mask]
+                for k in ("t", "lat", "lon", "h", "v", "sd_pos", "sd_vel", "quality")
+            )
+        )
 
 
 @dataclass(frozen=True)
 class Truth:
     t: np.ndarray
-    lat: np.ndarray           # rad
-    lon: np.ndarray           # rad
+    lat: np.ndarray  # rad
+    lon: np.ndarray  # rad
     h: np.ndarray
-    v: np.ndarray             # [N,3] ENU
-    rpy: np.ndarray           # [N,3] roll, pitch, azimuth [rad]
+    v: np.ndarray  # [N,3] ENU
+    rpy: np.ndarray  # [N,3] roll, pitch, azimuth [rad]
 
 
 @dataclass(frozen=True)

@@ -14,8 +14,10 @@ DRIVE = repo_root() / "data" / "drive_0708"
 @pytest.fixture(scope="session")
 def drive_dir() -> Path:
     if not (DRIVE / "gnss_1934_sf.pos").is_file():
-        pytest.fail(f"recorded drive not found at {DRIVE}: these tests need the reference "
-                    "data (data/drive_0708, see data/README.md)")
+        pytest.fail(
+            f"recorded drive not found at {DRIVE}: these tests need the reference "
+            "data (data/drive_0708, see data/README.md)"
+        )
     return DRIVE
 
 

@@ -46,15 +46,22 @@ def test_generic_optional_gnss_columns_may_be_empty(tmp_path):
     assert ds.gnss.lat[0] == pytest.approx(math.radians(44))
 
 
-@pytest.mark.parametrize("name,text,line,words", [
-    ("imu.csv", "t,wx,wy,wz,fx,fy\n0,0,0,0,0,0\n", 1, "missing column(s) fz"),
-    ("imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9\n0.01,0,0,0,0,0,9\n0.005,0,0,0,0,0,9\n",
-     4, "not increasing"),
-    ("imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9\n0.01,0,nan,0,0,0,9\n", 3, "NaN"),
-    ("imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9\n0.01,0,0,0,0,,9\n", 3, "empty value"),
-    ("imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9\n0.01,0,0,x,0,0,9\n", 3, "not a number"),
-    ("gnss.csv", "t,lat,lon,h,vE,vN,vU,sd_pos,sd_vel\n0,95,0,0,,,,,\n", 2, "out of range"),
-])
+@pytest.mark.parametrize(
+    "name,text,line,words",
+    [
+        ("imu.csv", "t,wx,wy,wz,fx,fy\n0,0,0,0,0,0\n", 1, "missing column(s) fz"),
+        (
+            "imu.csv",
+            "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9\n0.01,0,0,0,0,0,9\n0.005,0,0,0,0,0,9\n",
+            4,
+            "not increasing",
+        ),
+        ("imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9\n0.01,0,nan,0,0,0,9\n", 3, "NaN"),
+        ("imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9\n0.01,0,0,0,0,,9\n", 3, "empty value"),
+        ("imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9\n0.01,0,0,x,0,0,9\n", 3, "not a number"),
+        ("gnss.csv", "t,lat,lon,h,vE,vN,vU,sd_pos,sd_vel\n0,95,0,0,,,,,\n", 2, "out of range"),
+    ],
+)
 def test_generic_bad_input_names_file_and_line(tmp_path, name, text, line, words):
     _write(tmp_path / "imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9.8\n")
     _write(tmp_path / "gnss.csv", "t,lat,lon,h,vE,vN,vU,sd_pos,sd_vel\n0,44,-76,90,,,,,\n")
@@ -99,13 +106,13 @@ def test_drive_axes_time_offset_and_velocity_window(drive):  # noqa: F811
     axes = calibration.imu_axes(drive)
     still = axes["standstills"]
     assert len(still) >= 3
-    for s in still:      # gravity on +z (up), tilted by mounting + road slope only
+    for s in still:  # gravity on +z (up), tilted by mounting + road slope only
         assert s["f_mean"][2] > 9.5 and s["tilt_from_z_deg"] < 12.0
-        assert s["norm_over_g"] == pytest.approx(1.0139, abs=0.002)   # z scale/bias 1.4 %
+        assert s["norm_over_g"] == pytest.approx(1.0139, abs=0.002)  # z scale/bias 1.4 %
     assert axes["forward_corr"] > 0.8 and axes["lateral_corr"] > 0.9
     assert axes["yaw_corr"] > 0.99
     lag = calibration.imu_time_offset(drive)
-    for part in lag.values():                       # stamps right to 15 ms
+    for part in lag.values():  # stamps right to 15 ms
         assert abs(part["lag_s"]) < 0.015 and part["corr"] > 0.98
     # the receiver's velocity is the mean over its 0.25 s epoch: delayed by half of it
     assert calibration.gnss_velocity_delay(drive) == pytest.approx(0.125, abs=0.01)
@@ -133,6 +140,7 @@ def test_nav_check_command(drive_dir, tmp_path, capsys):  # noqa: F811
 
 # -- nav.toml -------------------------------------------------------------------------
 
+
 def _tiny_generic(folder):
     folder.mkdir(parents=True, exist_ok=True)
     _write(folder / "imu.csv", "t,wx,wy,wz,fx,fy,fz\n0,0,0,0,0,0,9.8\n0.01,0,0,0,0,0,9.8\n")
@@ -144,8 +152,14 @@ def test_generic_without_nav_toml_states_its_defaults(tmp_path):
     ds = data.load(_tiny_generic(tmp_path / "g"))
     assert ds.source == "defaults" and ds.profile == "mems-generic"
     text = " | ".join(ds.defaults)
-    for key in ("profile: mems-generic", "lever_gnss", "misalignment_deg", "time_offset",
-                "velocity_window", "imu.axes"):
+    for key in (
+        "profile: mems-generic",
+        "lever_gnss",
+        "misalignment_deg",
+        "time_offset",
+        "velocity_window",
+        "imu.axes",
+    ):
         assert key in text
     assert ds.estimate_mounting and ds.mounting_sd == pytest.approx((5 * DEG, 5 * DEG))
 
@@ -157,7 +171,9 @@ def test_nav_toml_columns_units_axes_offset(tmp_path):
     f.mkdir()
     _write(f / "raw.txt", "1000,0.5,0,0,0.1,0.2,1.0\n1010,0.5,0,0,0.1,0.2,1.0\n")
     _write(f / "gnss.csv", "t,lat,lon,h,vE,vN,vU,sd_pos,sd_vel\n1,44,-76,90,,,,,\n")
-    _write(f / "nav.toml", """
+    _write(
+        f / "nav.toml",
+        """
 name = "custom"
 [imu]
 file = "raw.txt"
@@ -176,7 +192,8 @@ misalignment_deg = [0, 1, -2]
 estimate = false
 [profile]
 name = "tactical"
-""")
+""",
+    )
     ds = data.load(f)
     assert ds.name == "custom" and ds.profile == "tactical" and not ds.estimate_mounting
     assert ds.imu.t == pytest.approx([0.5, 0.51])
@@ -190,19 +207,22 @@ name = "tactical"
     assert ds2.imu.t == pytest.approx([1.25, 1.26]) and ds2.source == "nav.toml + overrides"
 
 
-@pytest.mark.parametrize("text,words", [
-    ("[imu]\ntime_ofset = 1\n", "unknown key 'imu.time_ofset'"),
-    ("[vehicle]\nx = 1\n", "unknown table [vehicle]"),
-    ("[imu]\naxes = [\"x\", \"x\", \"z\"]\n", "not a right-handed rotation"),
-    ("[imu]\naxes = [\"y\", \"x\", \"z\"]\n", "not a right-handed rotation"),
-    ("[imu]\ngyro_unit = \"rpm\"\n", "unknown unit"),
-    ("[mounting]\nlever_gnss = [1, 2]\n", "needs 3 numbers"),
-    ("[mounting]\nestimate = 1\n", "must be a bool"),
-    ("[profile]\nname = \"nope\"\n", "unknown IMU profile 'nope'"),
-    ("[profile]\ngyro_arw = 1e-4\n", "[profile]"),
-    ("[gnss]\nformat = \"ubx\"\n", "gnss.format 'ubx'"),
-    ("imu = 3 =\n", "not valid TOML"),
-])
+@pytest.mark.parametrize(
+    "text,words",
+    [
+        ("[imu]\ntime_ofset = 1\n", "unknown key 'imu.time_ofset'"),
+        ("[vehicle]\nx = 1\n", "unknown table [vehicle]"),
+        ('[imu]\naxes = ["x", "x", "z"]\n', "not a right-handed rotation"),
+        ('[imu]\naxes = ["y", "x", "z"]\n', "not a right-handed rotation"),
+        ('[imu]\ngyro_unit = "rpm"\n', "unknown unit"),
+        ("[mounting]\nlever_gnss = [1, 2]\n", "needs 3 numbers"),
+        ("[mounting]\nestimate = 1\n", "must be a bool"),
+        ('[profile]\nname = "nope"\n', "unknown IMU profile 'nope'"),
+        ("[profile]\ngyro_arw = 1e-4\n", "[profile]"),
+        ('[gnss]\nformat = "ubx"\n', "gnss.format 'ubx'"),
+        ("imu = 3 =\n", "not valid TOML"),
+    ],
+)
 def test_nav_toml_errors_name_the_key(tmp_path, text, words):
     f = _tiny_generic(tmp_path / "g")
     _write(f / "nav.toml", text)
@@ -225,6 +245,7 @@ def test_unknown_layout_is_an_error(tmp_path, capsys):
 
 # -- formats --------------------------------------------------------------------------
 
+
 def _nmea(body):
     cs = 0
     for ch in body:
@@ -238,26 +259,28 @@ def test_rtklib_pos_and_nmea_gnss_formats(tmp_path):
     f = _tiny_generic(tmp_path / "g")
     (f / "gnss.csv").unlink()
     hdr = "%  GPST latitude(deg) longitude(deg) height(m) Q ns sdn sde sdu sdne sdeu sdun age ratio"
-    pos = [hdr,
-           "2025/07/08 19:34:18.000 40.5000000 -105.2500000 1601.000 1 21 0.01 0.02 0.03 0 0 0 "
-           "0 0",
-           "2025/07/08 19:34:19.000 40.5000100 -105.2500000 1601.500 2 21 0.1 0.1 0.2 0 0 0 "
-           "0 0"]
+    pos = [
+        hdr,
+        "2025/07/08 19:34:18.000 40.5000000 -105.2500000 1601.000 1 21 0.01 0.02 0.03 0 0 0 0 0",
+        "2025/07/08 19:34:19.000 40.5000100 -105.2500000 1601.500 2 21 0.1 0.1 0.2 0 0 0 0 0",
+    ]
     _write(f / "sol.pos", "\n".join(pos) + "\n")
-    _write(f / "nav.toml", "[gnss]\nfile = \"sol.pos\"\nformat = \"rtklib-pos\"\n")
+    _write(f / "nav.toml", '[gnss]\nfile = "sol.pos"\nformat = "rtklib-pos"\n')
     g = data.load(f).gnss
     assert len(g) == 2 and g.quality.tolist() == [data.Q_FIX, data.Q_FLOAT]
     assert np.degrees(g.lat[0]) == pytest.approx(40.5) and g.h[1] == pytest.approx(1601.5)
     assert g.sd_pos[0] == pytest.approx([0.02, 0.01, 0.03]) and np.isnan(g.v).all()
     assert np.diff(g.t)[0] == pytest.approx(1.0)
     # NMEA: UTC 19:33:00 + 18 s = GPST 19:33:18; lat 40 deg 30' N = 40.5
-    lines = [_nmea("GPGGA,193300.00,4030.0000,N,10515.0000,W,4,12,0.8,1580.0,M,21.0,M,,"),
-             _nmea("GPRMC,193300.00,A,4030.0000,N,10515.0000,W,10.0,90.0,080725,,,D"),
-             _nmea("GNGGA,193301.00,4030.0006,N,10515.0000,W,1,12,1.5,1580.5,M,21.0,M,,"),
-             _nmea("GNVTG,0.0,T,,M,10.0,N,18.52,K,A"),
-             _nmea("GNGST,193301.00,1.0,0.5,0.4,0.0,0.6,0.7,1.9")]
+    lines = [
+        _nmea("GPGGA,193300.00,4030.0000,N,10515.0000,W,4,12,0.8,1580.0,M,21.0,M,,"),
+        _nmea("GPRMC,193300.00,A,4030.0000,N,10515.0000,W,10.0,90.0,080725,,,D"),
+        _nmea("GNGGA,193301.00,4030.0006,N,10515.0000,W,1,12,1.5,1580.5,M,21.0,M,,"),
+        _nmea("GNVTG,0.0,T,,M,10.0,N,18.52,K,A"),
+        _nmea("GNGST,193301.00,1.0,0.5,0.4,0.0,0.6,0.7,1.9"),
+    ]
     _write(f / "log.nmea", "\n".join(lines) + "\n")
-    _write(f / "nav.toml", "[gnss]\nfile = \"log.nmea\"\nformat = \"nmea\"\n")
+    _write(f / "nav.toml", '[gnss]\nfile = "log.nmea"\nformat = "nmea"\n')
     g2 = data.load(f).gnss
     assert len(g2) == 2 and g2.quality.tolist() == [data.Q_FIX, data.Q_SINGLE]
     assert np.degrees(g2.lat) == pytest.approx([40.5, 40.5 + 0.0006 / 60])
@@ -267,9 +290,9 @@ def test_rtklib_pos_and_nmea_gnss_formats(tmp_path):
     assert g2.v[0, :2] == pytest.approx([10 * 1852 / 3600, 0.0], abs=1e-9)
     assert g2.v[1, :2] == pytest.approx([0.0, 18.52 / 3.6], abs=1e-9)
     assert np.isnan(g2.v[:, 2]).all()
-    assert g2.sd_pos[0] == pytest.approx([0.8 * 2, 0.8 * 2, 3.2])        # HDOP x 2 m
-    assert g2.sd_pos[1] == pytest.approx([0.7, 0.6, 1.9])                # GST
-    assert (g.t[0] - g2.t[0]) == pytest.approx(60.0)                     # same week
+    assert g2.sd_pos[0] == pytest.approx([0.8 * 2, 0.8 * 2, 3.2])  # HDOP x 2 m
+    assert g2.sd_pos[1] == pytest.approx([0.7, 0.6, 1.9])  # GST
+    assert (g.t[0] - g2.t[0]) == pytest.approx(60.0)  # same week
     bad = lines[0][:-2] + "00"
     _write(f / "log.nmea", bad + "\n")
     with pytest.raises(data.DataError, match="log.nmea:1: NMEA checksum"):

@@ -63,8 +63,7 @@ def test_smoother_on_a_simulated_drive(tmp_path):
     res = nav.run(ds, nav.NavConfig(smooth=True), outs, gnss_rate=1.0)
     s = nav.summarize(res, ds, outs)
     sm = s["smoothed"]
-    assert set(sm) == {"outages", "mean_max_horizontal_error_m",
-                       "rms_horizontal_error_outside_m"}
+    assert set(sm) == {"outages", "mean_max_horizontal_error_m", "rms_horizontal_error_outside_m"}
     assert sm["mean_max_horizontal_error_m"] < 0.5 * s["mean_max_horizontal_error_m"]
     assert sm["rms_horizontal_error_outside_m"] < s["rms_horizontal_error_outside_m"]
     assert res.smoothed is not None
@@ -90,7 +89,7 @@ def test_fork_is_a_run_with_that_outage():
     assert np.array_equal(whole.lat[m], f.lat) and np.array_equal(whole.v[m], f.v)
     # the fork leaves its parent untouched: it goes on aided
     rest = base.run_until(t0 + 25.0).result()
-    assert not np.array_equal(rest.lat[-len(f.t):], f.lat)
+    assert not np.array_equal(rest.lat[-len(f.t) :], f.lat)
 
 
 def test_inverse_and_denoiser_are_explicit_dependencies():
@@ -107,8 +106,13 @@ def test_inverse_and_denoiser_are_explicit_dependencies():
         return nav.denoise_imu(w, f, cfg)
 
     ds = simulate.kingston()
-    res = nav.run(ds, nav.NavConfig(precision="float32", denoise=nav.Denoise()),
-                  [(10.0, 20.0)], inverse=inverse, denoiser=denoiser)
+    res = nav.run(
+        ds,
+        nav.NavConfig(precision="float32", denoise=nav.Denoise()),
+        [(10.0, 20.0)],
+        inverse=inverse,
+        denoiser=denoiser,
+    )
     st = res.stats
     assert calls["den"] == 1
     assert len(calls["inv"]) >= st["gnss_used"] + st["nhc_updates"]
@@ -118,11 +122,27 @@ def test_inverse_and_denoiser_are_explicit_dependencies():
 
 
 def test_outage_outside_the_data_is_an_error(capsys, tmp_path):
-    with pytest.raises(ValueError, match=r"outage 25:20 is outside the data \(GNSS spans "
-                       r"0 to 40\.0 s"):
+    with pytest.raises(
+        ValueError,
+        match=r"outage 25:20 is outside the data \(GNSS spans "
+        r"0 to 40\.0 s",
+    ):
         nav.run(simulate.kingston(), nav.NavConfig(), [(25.0, 20.0)])
-    assert main(["nav", "--scenario", "kingston", "--outage", "35:10", "--no-plots",
-                 "--out", str(tmp_path)]) == 2
+    assert (
+        main(
+            [
+                "nav",
+                "--scenario",
+                "kingston",
+                "--outage",
+                "35:10",
+                "--no-plots",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err
     assert "outage 35:10 is outside the data" in err and "np." not in err
 
@@ -136,7 +156,7 @@ def test_integrity_gate_decisions():
     blocks = [Block("pos", np.arange(3), kalman.POS), Block("vel", np.arange(3, 6), kalman.VEL)]
     ok = gate.check(0.0, np.full(6, 0.5), S, S, blocks)
     assert ok.keep.all() and np.all(ok.r_scale == 1.0) and not ok.resets
-    y = np.r_[np.full(3, 2.8), np.zeros(3)]          # d2 = 23.5: between 16.3 and 41.3
+    y = np.r_[np.full(3, 2.8), np.zeros(3)]  # d2 = 23.5: between 16.3 and 41.3
     d = gate.check(1.0, y, S, S, blocks)
     assert d.keep.all() and d.r_scale[:3] == pytest.approx(23.52 / gate.chi_gate[3])
     assert np.all(d.r_scale[3:] == 1.0)
@@ -169,8 +189,22 @@ def test_allan_command_on_the_drive(drive_dir, tmp_path, capsys):  # noqa: F811
     from ncu import data
 
     out = tmp_path / "p.toml"
-    assert main(["allan", "--data", str(drive_dir), "--until", "274.5",
-                 "--accel-vibration", "0", "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "allan",
+                "--data",
+                str(drive_dir),
+                "--until",
+                "274.5",
+                "--accel-vibration",
+                "0",
+                "--out",
+                str(out),
+            ]
+        )
+        == 0
+    )
     prof = data.read_settings(out)["profile"]
     used = data.load(drive_dir).profile
     assert prof["gyro_arw"] == pytest.approx(used.gyro_arw, rel=1e-9)
@@ -178,8 +212,11 @@ def test_allan_command_on_the_drive(drive_dir, tmp_path, capsys):  # noqa: F811
     assert "floor not reached" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("seeds", [range(4), pytest.param(range(20), marks=pytest.mark.slow)],
-                         ids=["4-seeds", "20-seeds"])
+@pytest.mark.parametrize(
+    "seeds",
+    [range(4), pytest.param(range(20), marks=pytest.mark.slow)],
+    ids=["4-seeds", "20-seeds"],
+)
 def test_mounting_estimated_online(seeds):
     """MEMS IMU mounted 2 deg pitched and 3 deg yawed in the vehicle, not stated in the
     data: after 120 s of aided driving with turns (1 Hz GNSS, 1 m noise) the online

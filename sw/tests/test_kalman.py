@@ -16,8 +16,8 @@ from ncu.linalg import gauss_jordan_inv
 from ncu.mechanization import Strapdown
 
 LAT, LON, H = math.radians(44.2), math.radians(-76.5), 100.0
-W_IB = (0.002, -0.001, 0.05)          # rad/s, a gentle left turn
-F_B = (0.3, 0.8, 9.9)                 # m/s^2
+W_IB = (0.002, -0.001, 0.05)  # rad/s, a gentle left turn
+F_B = (0.3, 0.8, 9.9)  # m/s^2
 
 
 def _nominal() -> Strapdown:
@@ -45,8 +45,7 @@ def _error(s: Strapdown, ref: Strapdown) -> np.ndarray:
     return np.r_[dn, de, s.height - ref.height, s.v - ref.v, eps]
 
 
-SCALE = np.r_[0.1, 0.1, 0.1, 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5,
-              1e-3, 1e-3, 1e-3]
+SCALE = np.r_[0.1, 0.1, 0.1, 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5, 1e-3, 1e-3, 1e-3]
 
 
 def test_system_matrix_matches_the_mechanization_error_propagation():
@@ -108,6 +107,7 @@ def test_update_joseph_form_and_gain_through_gauss_jordan():
     def inv(s):
         calls.append(s.shape)
         return gauss_jordan_inv(s, dtype=np.float64)
+
     dx, P1 = kalman.update(P, y, H, R, inv)
     assert calls == [(6, 6)]
     K = P @ H.T @ np.linalg.inv(H @ P @ H.T + R)
@@ -115,17 +115,28 @@ def test_update_joseph_form_and_gain_through_gauss_jordan():
     assert P1 == pytest.approx((np.eye(15) - K @ H) @ P, rel=1e-8, abs=1e-10)
     assert np.allclose(P1, P1.T) and np.linalg.eigvalsh(P1).min() > 0
     # float32, as the embedded target: still symmetric positive definite
-    dx32, P32 = kalman.update(P.astype(np.float32), y.astype(np.float32),
-                              H.astype(np.float32), R.astype(np.float32),
-                              lambda s: gauss_jordan_inv(s, dtype=np.float32))
+    dx32, P32 = kalman.update(
+        P.astype(np.float32),
+        y.astype(np.float32),
+        H.astype(np.float32),
+        R.astype(np.float32),
+        lambda s: gauss_jordan_inv(s, dtype=np.float32),
+    )
     assert P32.dtype == np.float32 and np.linalg.eigvalsh(P32.astype(float)).min() > 0
     assert dx32 == pytest.approx(dx, rel=1e-3, abs=1e-5)
 
 
-CONSISTENT = ImuProfile("consistent", gyro_arw=0.05 * DEG / 60, accel_vrw=0.03 / 60,
-                        gyro_bias=5 * DEG / 3600, accel_bias=500 * MICRO_G,
-                        gyro_gm_sd=2 * DEG / 3600, gyro_gm_tau=3600.0,
-                        accel_gm_sd=100 * MICRO_G, accel_gm_tau=3600.0)
+CONSISTENT = ImuProfile(
+    "consistent",
+    gyro_arw=0.05 * DEG / 60,
+    accel_vrw=0.03 / 60,
+    gyro_bias=5 * DEG / 3600,
+    accel_bias=500 * MICRO_G,
+    gyro_gm_sd=2 * DEG / 3600,
+    gyro_gm_tau=3600.0,
+    accel_gm_sd=100 * MICRO_G,
+    accel_gm_tau=3600.0,
+)
 
 
 def test_filter_is_consistent_on_simulated_data():
@@ -135,17 +146,36 @@ def test_filter_is_consistent_on_simulated_data():
     two-sided 95 % chi-square bounds at >= 85 % of the 1 s epochs, and the GNSS NIS
     averages 6 within its 99 % bounds."""
     runs = 12
-    segs = [simulate.Segment(10.0), simulate.Segment(15.0, turn_rate=6 * DEG),
-            simulate.Segment(10.0, accel=0.8, grade=2 * DEG),
-            simulate.Segment(15.0, turn_rate=-8 * DEG), simulate.Segment(10.0, accel=-0.6)]
-    cfg = navigate.NavConfig(constraints=False, gate=False, profile=CONSISTENT,
-                             gnss_sd_floor=(0.0, 0.0), init_att_sd=(2 * DEG,) * 3)
+    segs = [
+        simulate.Segment(10.0),
+        simulate.Segment(15.0, turn_rate=6 * DEG),
+        simulate.Segment(10.0, accel=0.8, grade=2 * DEG),
+        simulate.Segment(15.0, turn_rate=-8 * DEG),
+        simulate.Segment(10.0, accel=-0.6),
+    ]
+    cfg = navigate.NavConfig(
+        constraints=False,
+        gate=False,
+        profile=CONSISTENT,
+        gnss_sd_floor=(0.0, 0.0),
+        init_att_sd=(2 * DEG,) * 3,
+    )
     nees, nis = [], []
     for seed in range(runs):
-        ds = simulate.simulate(segs, name="nees", lat0=LAT, lon0=LON, h0=H, speed0=10.0,
-                               azimuth0=0.3, imu_rate=50.0, profile=CONSISTENT,
-                               gnss=simulate.GnssNoise(0.5, 1.0, 0.05), seed=seed,
-                               oversample=4)
+        ds = simulate.simulate(
+            segs,
+            name="nees",
+            lat0=LAT,
+            lon0=LON,
+            h0=H,
+            speed0=10.0,
+            azimuth0=0.3,
+            imu_rate=50.0,
+            profile=CONSISTENT,
+            gnss=simulate.GnssNoise(0.5, 1.0, 0.05),
+            seed=seed,
+            oversample=4,
+        )
         res = navigate.run(ds, cfg)
         tr = ds.truth
         m, n = earth.radii(tr.lat[0])
@@ -154,8 +184,12 @@ def test_filter_is_consistent_on_simulated_data():
             i = int(np.searchsorted(res.t, t))
             la, lo, hh = (np.interp(t, tr.t, x) for x in (tr.lat, tr.lon, tr.h))
             v = np.array([np.interp(t, tr.t, tr.v[:, c]) for c in range(3)])
-            err = np.r_[(res.lat[i] - la) * (m + hh), (res.lon[i] - lo) * (n + hh) *
-                        math.cos(la), res.h[i] - hh, res.v[i] - v]
+            err = np.r_[
+                (res.lat[i] - la) * (m + hh),
+                (res.lon[i] - lo) * (n + hh) * math.cos(la),
+                res.h[i] - hh,
+                res.v[i] - v,
+            ]
             e.append(err @ np.linalg.solve(res.cov_pv[k], err))
         nees.append(e[5:])
         nis += [x[1] for x in res.stats["nis_log"][5:]]

@@ -16,8 +16,16 @@ LAT0, LON0, H0 = math.radians(44.2312), math.radians(-76.486), 93.0
 
 
 def _run(segments, speed0, azimuth0, rate=100.0, dtype=np.float64, oversample=8):
-    traj, kin = trajectory(segments, lat0=LAT0, lon0=LON0, h0=H0, speed0=speed0,
-                           azimuth0=azimuth0, rate=rate, oversample=oversample)
+    traj, kin = trajectory(
+        segments,
+        lat0=LAT0,
+        lon0=LON0,
+        h0=H0,
+        speed0=speed0,
+        azimuth0=azimuth0,
+        rate=rate,
+        oversample=oversample,
+    )
     w, f = ideal_imu(traj, kin, oversample)
     q0 = attitude.quat_from_euler(*traj.rpy[0])
     s0 = NavState(LAT0, LON0, H0, traj.v[0], q0)
@@ -43,22 +51,39 @@ def test_stationary_imu_drifts_as_its_noise_implies():
     """White noise only (VRW, ARW): the horizontal error after t has variance per axis
     VRW^2 t^3/3 (velocity random walk) + g^2 ARW^2 t^5/20 (tilt random walk)."""
     rate, t_end, runs = 100.0, 30.0, 20
-    prof = imu.ImuProfile("white", gyro_arw=1e-4, accel_vrw=0.01, gyro_bias=0, accel_bias=0,
-                          gyro_gm_sd=0, gyro_gm_tau=1.0, accel_gm_sd=0, accel_gm_tau=1.0)
-    traj, kin = trajectory([Segment(t_end)], lat0=LAT0, lon0=LON0, h0=H0, speed0=0.0,
-                           azimuth0=0.0, rate=rate, oversample=1)
+    prof = imu.ImuProfile(
+        "white",
+        gyro_arw=1e-4,
+        accel_vrw=0.01,
+        gyro_bias=0,
+        accel_bias=0,
+        gyro_gm_sd=0,
+        gyro_gm_tau=1.0,
+        accel_gm_sd=0,
+        accel_gm_tau=1.0,
+    )
+    traj, kin = trajectory(
+        [Segment(t_end)],
+        lat0=LAT0,
+        lon0=LON0,
+        h0=H0,
+        speed0=0.0,
+        azimuth0=0.0,
+        rate=rate,
+        oversample=1,
+    )
     w0, f0 = ideal_imu(traj, kin, 1)
     rng = np.random.default_rng(1234)
     err = []
     for _ in range(runs):
         w, f, _ = imu.add_errors(w0, f0, rate, prof, rng)
-        end = mechanize_3d(NavState(LAT0, LON0, H0, np.zeros(3), np.array([1.0, 0, 0, 0])),
-                           w, f, 1.0 / rate)
+        end = mechanize_3d(
+            NavState(LAT0, LON0, H0, np.zeros(3), np.array([1.0, 0, 0, 0])), w, f, 1.0 / rate
+        )
         m, n = earth.radii(LAT0)
         err += [(end.lat - LAT0) * (m + H0), (end.lon - LON0) * (n + H0) * math.cos(LAT0)]
     g = earth.gravity(LAT0, H0)
-    expect = math.sqrt(prof.accel_vrw ** 2 * t_end ** 3 / 3 + g ** 2 * prof.gyro_arw ** 2 *
-                       t_end ** 5 / 20)
+    expect = math.sqrt(prof.accel_vrw**2 * t_end**3 / 3 + g**2 * prof.gyro_arw**2 * t_end**5 / 20)
     rms = float(np.sqrt(np.mean(np.square(err))))
     # 40 samples: the rms is within +-25 % of its expectation with > 99 % probability
     assert 0.75 * expect < rms < 1.25 * expect, (rms, expect)
@@ -81,20 +106,22 @@ def test_constant_rate_turn_closes_the_circle():
     enu = earth.enu_offset(traj.lat, traj.lon, traj.h, LAT0, LON0, H0)
     # the simulator's truth is the circle: centre (R, 0) for a right turn heading north
     assert np.max(np.abs(np.hypot(enu[:, 0] - radius, enu[:, 1]) - radius)) < 0.05
-    assert _horizontal(end.lat, end.lon, LAT0, LON0) < 0.05              # back at start
+    assert _horizontal(end.lat, end.lon, LAT0, LON0) < 0.05  # back at start
     assert _horizontal(end.lat, end.lon, traj.lat[-1], traj.lon[-1]) < 0.02
     _, _, az = attitude.euler_from_quat(end.q)
-    assert abs(attitude.wrap_angle(az)) < 1e-4                           # 360 deg turned
+    assert abs(attitude.wrap_angle(az)) < 1e-4  # 360 deg turned
 
 
 def test_accelerating_climbing_turns_follow_the_truth():
     """Every term at once: east at 15 m/s, turns with speed changes and hills (Coriolis
     and transport rate on east motion, the rotation of f within a sample, gravity with
     height): the 3D mechanization of the ideal IMU stays within 5 cm and 5 mm/s."""
-    segs = [Segment(10.0, accel=0.8), Segment(10.0, accel=0.5, turn_rate=math.radians(8),
-                                              grade=math.radians(4)),
-            Segment(10.0, accel=-0.6, turn_rate=math.radians(-12)),
-            Segment(10.0, grade=math.radians(-3))]
+    segs = [
+        Segment(10.0, accel=0.8),
+        Segment(10.0, accel=0.5, turn_rate=math.radians(8), grade=math.radians(4)),
+        Segment(10.0, accel=-0.6, turn_rate=math.radians(-12)),
+        Segment(10.0, grade=math.radians(-3)),
+    ]
     traj, end = _run(segs, 15.0, math.radians(90.0))
     assert _horizontal(end.lat, end.lon, traj.lat[-1], traj.lon[-1]) < 0.05
     assert abs(end.h - traj.h[-1]) < 0.05
@@ -103,7 +130,7 @@ def test_accelerating_climbing_turns_follow_the_truth():
 
 def test_float32_keeps_small_increments_thesis_4_1_1():
     lat = np.float32(LAT0)
-    assert lat + np.float32(1e-8) == lat          # the naive form loses a 10 ms step
+    assert lat + np.float32(1e-8) == lat  # the naive form loses a 10 ms step
     traj, e64 = _run([Segment(60.0)], 15.0, math.radians(90.0))
     _, e32 = _run([Segment(60.0)], 15.0, math.radians(90.0), dtype=np.float32)
     assert _horizontal(e32.lat, e32.lon, e64.lat, e64.lon) < 0.01
@@ -121,11 +148,12 @@ def test_2d_mechanization_constant_rate_turn():
     s = mechanize_2d(NavState2D(LAT0, LON0, H0, v, 0.0), np.full(n, w), np.zeros(n), 0.01)
     assert _horizontal(s.lat, s.lon, LAT0, LON0) < 0.2
     assert abs(attitude.wrap_angle(s.azimuth)) < 1e-3
-    half = mechanize_2d(NavState2D(LAT0, LON0, H0, v, 0.0), np.full(n // 2, w),
-                        np.zeros(n // 2), 0.01)
+    half = mechanize_2d(
+        NavState2D(LAT0, LON0, H0, v, 0.0), np.full(n // 2, w), np.zeros(n // 2), 0.01
+    )
     _, nn = earth.radii(LAT0)
     east = (half.lon - LON0) * (nn + H0) * math.cos(LAT0)
-    assert east == pytest.approx(2 * v / abs(w), abs=0.2)                # the diameter
+    assert east == pytest.approx(2 * v / abs(w), abs=0.2)  # the diameter
 
 
 def test_unit_conversion_and_sensor_correction_invert_the_error_model():

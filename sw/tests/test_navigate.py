@@ -19,10 +19,20 @@ from ncu.imu import DEG, TACTICAL
 # rms horizontal error outside the outages of the 15 s series (1 Hz GNSS against the
 # 4 Hz RTK epochs between them)
 RMS_OUTSIDE_15 = 0.15
-SUMMARY_KEYS = {"outages", "mean_max_horizontal_error_m", "rms_horizontal_error_outside_m",
-                "precision", "realtime_factor"}
-OUTAGE_KEYS = {"start", "length", "max_horizontal_error_m", "rms_horizontal_error_m",
-               "final_horizontal_error_m"}
+SUMMARY_KEYS = {
+    "outages",
+    "mean_max_horizontal_error_m",
+    "rms_horizontal_error_outside_m",
+    "precision",
+    "realtime_factor",
+}
+OUTAGE_KEYS = {
+    "start",
+    "length",
+    "max_horizontal_error_m",
+    "rms_horizontal_error_m",
+    "final_horizontal_error_m",
+}
 
 
 def test_thinning_and_outage_series():
@@ -30,28 +40,41 @@ def test_thinning_and_outage_series():
     keep = navigate.thin_mask(t, 1.0)
     assert keep.sum() == 550 and np.allclose(np.diff(t[keep]), 1.0)
     assert navigate.thin_mask(t, None).all()
-    span = t[-1] - t[0]                               # 549 s, as drive_0708
+    span = t[-1] - t[0]  # 549 s, as drive_0708
     s15 = navigate.outage_series(15, span=span)
     s20 = navigate.outage_series(20, span=span)
     assert len(s15) == 11 and len(s20) == 8
     assert [s for s, _ in s15] == [40 + 45 * k for k in range(11)]
     assert s20[-1][0] + 20 <= span - 30 < s20[-1][0] + 60 + 20
     w = navigate.outage_windows(t[0], s15)
-    assert navigate.in_windows(t, w).sum() == 11 * 60     # 15 s of 4 Hz epochs each
+    assert navigate.in_windows(t, w).sum() == 11 * 60  # 15 s of 4 Hz epochs each
 
 
 def _drive_sim(seed=11, duration_scale=1.0, lever_gnss=(0.0, 0.0, 0.0)):
-    segs = [simulate.Segment(20.0 * duration_scale),
-            simulate.Segment(15.0, turn_rate=6 * DEG),
-            simulate.Segment(20.0, accel=0.5, grade=2 * DEG),
-            simulate.Segment(15.0, turn_rate=-6 * DEG),
-            simulate.Segment(20.0, accel=-0.5, grade=0.0),
-            simulate.Segment(20.0)]
-    return simulate.simulate(segs, name="sim", lat0=math.radians(44.23),
-                             lon0=math.radians(-76.49), h0=90.0, speed0=12.0, azimuth0=0.0,
-                             imu_rate=50.0, profile=TACTICAL,
-                             gnss=simulate.GnssNoise(0.3, 0.6, 0.05), seed=seed, oversample=4,
-                             lever_gnss=lever_gnss, mounting_known=True)
+    segs = [
+        simulate.Segment(20.0 * duration_scale),
+        simulate.Segment(15.0, turn_rate=6 * DEG),
+        simulate.Segment(20.0, accel=0.5, grade=2 * DEG),
+        simulate.Segment(15.0, turn_rate=-6 * DEG),
+        simulate.Segment(20.0, accel=-0.5, grade=0.0),
+        simulate.Segment(20.0),
+    ]
+    return simulate.simulate(
+        segs,
+        name="sim",
+        lat0=math.radians(44.23),
+        lon0=math.radians(-76.49),
+        h0=90.0,
+        speed0=12.0,
+        azimuth0=0.0,
+        imu_rate=50.0,
+        profile=TACTICAL,
+        gnss=simulate.GnssNoise(0.3, 0.6, 0.05),
+        seed=seed,
+        oversample=4,
+        lever_gnss=lever_gnss,
+        mounting_known=True,
+    )
 
 
 def test_gnss_lever_arm_is_applied():
@@ -66,6 +89,7 @@ def test_gnss_lever_arm_is_applied():
         t, dn, de, _ = navigate.horizontal_errors(res, ds)
         late = t > ds.gnss.t[0] + 20.0
         return float(np.sqrt(np.mean(dn[late] ** 2 + de[late] ** 2)))
+
     assert rms(ds.mounting) < 0.35
     assert rms(replace(ds.mounting, lever_gnss=(0.0, 0.0, 0.0))) > 1.2
 
@@ -79,8 +103,9 @@ def test_outages_are_causal():
     base = navigate.run(ds, cfg, [(10.0, 20.0)])
     g = ds.gnss
     late = g.t >= g.t[0] + 10.0
-    bad = replace(g, lat=np.where(late, g.lat + 1e-3, g.lat), v=np.where(late[:, None],
-                                                                         g.v + 5.0, g.v))
+    bad = replace(
+        g, lat=np.where(late, g.lat + 1e-3, g.lat), v=np.where(late[:, None], g.v + 5.0, g.v)
+    )
     res = navigate.run(replace(ds, gnss=bad), cfg, [(10.0, 20.0)])
     upto = base.t < g.t[0] + 30.0
     assert upto.sum() > 2000
@@ -104,8 +129,11 @@ def test_gnss_integrity_rejects_injected_faults():
     jump = np.isin(np.round(rel), [40, 60, 61, 85])
     spike = np.isin(np.round(rel), [50, 95])
     m_per_rad = 6.37e6
-    bad = replace(g, lat=np.where(jump, g.lat + 15.0 / m_per_rad, g.lat),
-                  v=np.where(spike[:, None], g.v + [3.0, -2.0, 0.0], g.v))
+    bad = replace(
+        g,
+        lat=np.where(jump, g.lat + 15.0 / m_per_rad, g.lat),
+        v=np.where(spike[:, None], g.v + [3.0, -2.0, 0.0], g.v),
+    )
     dsb = replace(ds, gnss=bad)
     gated = navigate.run(dsb, navigate.NavConfig())
     st = gated.stats
@@ -113,7 +141,7 @@ def test_gnss_integrity_rejects_injected_faults():
     assert st["gnss_rejected_vel"] + st["gnss_deweighted_vel"] >= 2
     assert st["gnss_rejected_pos"] >= 3 and st["gnss_rejected_vel"] >= 1
     t, dn, de, _ = navigate.horizontal_errors(gated, ds)
-    after = t > g.t[0] + 30.0                 # converged; the faults are at 40..95 s
+    after = t > g.t[0] + 30.0  # converged; the faults are at 40..95 s
     assert np.max(np.hypot(dn, de)[after]) < 0.5
     open_ = navigate.run(dsb, navigate.NavConfig(gate=False))
     t, dn, de, _ = navigate.horizontal_errors(open_, ds)
@@ -131,24 +159,44 @@ def test_gnss_gate_resets_an_overconfident_filter_after_an_outage():
     """A MEMS-grade IMU run with a far too optimistic noise model through a 40 s
     outage: after it, position and velocity both fail the test; after max_rejections
     epochs the filter resets instead of locking itself out."""
-    segs = [simulate.Segment(30.0), simulate.Segment(20.0, turn_rate=5 * DEG),
-            simulate.Segment(20.0, accel=0.4), simulate.Segment(30.0)]
-    ds = simulate.simulate(segs, name="sim", lat0=math.radians(44.23),
-                           lon0=math.radians(-76.49), h0=90.0, speed0=12.0, azimuth0=0.0,
-                           imu_rate=50.0, profile=simulate.MEMS,
-                           gnss=simulate.GnssNoise(0.3, 0.6, 0.05), seed=5, oversample=4,
-                           mounting_known=True)
+    segs = [
+        simulate.Segment(30.0),
+        simulate.Segment(20.0, turn_rate=5 * DEG),
+        simulate.Segment(20.0, accel=0.4),
+        simulate.Segment(30.0),
+    ]
+    ds = simulate.simulate(
+        segs,
+        name="sim",
+        lat0=math.radians(44.23),
+        lon0=math.radians(-76.49),
+        h0=90.0,
+        speed0=12.0,
+        azimuth0=0.0,
+        imu_rate=50.0,
+        profile=simulate.MEMS,
+        gnss=simulate.GnssNoise(0.3, 0.6, 0.05),
+        seed=5,
+        oversample=4,
+        mounting_known=True,
+    )
     # a navigation-grade noise model: 100x too optimistic for this IMU
-    optimistic = replace(TACTICAL, name="optimistic", gyro_bias=0.01 * DEG / 3600,
-                         accel_bias=10e-6 * 9.8, gyro_gm_sd=0.005 * DEG / 3600,
-                         accel_gm_sd=1e-6 * 9.8)
-    res = navigate.run(ds, navigate.NavConfig(profile=optimistic, constraints=False),
-                       [(30.0, 40.0)])
+    optimistic = replace(
+        TACTICAL,
+        name="optimistic",
+        gyro_bias=0.01 * DEG / 3600,
+        accel_bias=10e-6 * 9.8,
+        gyro_gm_sd=0.005 * DEG / 3600,
+        accel_gm_sd=1e-6 * 9.8,
+    )
+    res = navigate.run(
+        ds, navigate.NavConfig(profile=optimistic, constraints=False), [(30.0, 40.0)]
+    )
     t_end = ds.gnss.t[0] + 70.0
     acts = [e[3] for e in res.stats["gate_log"] if e[1] == "pos" and e[0] >= t_end]
     assert acts[:4] == ["rejected"] * 3 + ["reset"], res.stats["gate_log"]
     t, dn, de, _ = navigate.horizontal_errors(res, ds)
-    assert np.hypot(dn, de)[t < ds.gnss.t[0] + 70.0].max() > 10.0     # the outage hurt
+    assert np.hypot(dn, de)[t < ds.gnss.t[0] + 70.0].max() > 10.0  # the outage hurt
     # recovered: metres between the 1 Hz fixes (the optimistic model tracks this IMU's
     # biases badly), not the tens of metres of a filter that locked the GNSS out
     assert np.hypot(dn, de)[t > ds.gnss.t[0] + 85.0].max() < 3.0
@@ -190,18 +238,42 @@ def test_cli_kingston_tactical_goal_and_outputs(tmp_path, capsys):
 
 
 def test_cli_bad_options(tmp_path, capsys):
-    assert main(["nav", "--scenario", "kingston", "--outage", "10", "--out",
-                 str(tmp_path)]) == 2
+    assert main(["nav", "--scenario", "kingston", "--outage", "10", "--out", str(tmp_path)]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "T0:LEN" in err[0]
-    assert main(["nav", "--scenario", "kingston", "--outage", "5:20", "--outage", "10:5",
-                 "--out", str(tmp_path)]) == 2
+    assert (
+        main(
+            [
+                "nav",
+                "--scenario",
+                "kingston",
+                "--outage",
+                "5:20",
+                "--outage",
+                "10:5",
+                "--out",
+                str(tmp_path),
+            ]
+        )
+        == 2
+    )
     assert "overlap" in capsys.readouterr().err
 
 
 def test_cli_denoise_writes_the_signal_figure(tmp_path):
-    s, out = _nav(["--scenario", "kingston", "--denoise", "--denoise-model", "fixed",
-                   "--denoise-levels", "wz=4"], tmp_path, "kd")
+    s, out = _nav(
+        [
+            "--scenario",
+            "kingston",
+            "--denoise",
+            "--denoise-model",
+            "fixed",
+            "--denoise-levels",
+            "wz=4",
+        ],
+        tmp_path,
+        "kd",
+    )
     assert "denoise.png" in s["figures"] and (out / "denoise.png").stat().st_size > 20000
     assert s["outages"][0]["final_horizontal_error_m"] <= 20.0
 
@@ -209,8 +281,20 @@ def test_cli_denoise_writes_the_signal_figure(tmp_path):
 @pytest.fixture(scope="module")
 def drive15(tmp_path_factory, drive_dir):  # noqa: F811
     tmp = tmp_path_factory.mktemp("d15")
-    return _nav(["--data", str(drive_dir), "--gnss-rate", "1", "--outage-series", "15",
-                 "--compare-precision", "--smooth"], tmp, "d15")[0]
+    return _nav(
+        [
+            "--data",
+            str(drive_dir),
+            "--gnss-rate",
+            "1",
+            "--outage-series",
+            "15",
+            "--compare-precision",
+            "--smooth",
+        ],
+        tmp,
+        "d15",
+    )[0]
 
 
 def test_drive_15s_outages_goal(drive15):
@@ -233,14 +317,26 @@ def test_drive_15s_outages_goal(drive15):
     # clean RTK data: the integrity test never fires, no reset
     g = s["gnss"]
     assert g["gnss_rejected_pos"] == g["gnss_rejected_vel"] == g["gnss_resets"] == 0
-    assert s["gnss"]["gnss_used"] + s["gnss"]["gnss_withheld"] < 2197 * 0.6   # 1 Hz
+    assert s["gnss"]["gnss_used"] + s["gnss"]["gnss_withheld"] < 2197 * 0.6  # 1 Hz
     # float32 (the embedded target) against float64: thesis 3.8 cm
     assert s["precision_difference"]["max_horizontal_m"] < 0.038
 
 
 def test_drive_20s_outages_goal(drive_dir, tmp_path):  # noqa: F811
-    s, _ = _nav(["--data", str(drive_dir), "--gnss-rate", "1", "--outage-series", "20",
-                 "--no-plots", "--smooth"], tmp_path, "d20")
+    s, _ = _nav(
+        [
+            "--data",
+            str(drive_dir),
+            "--gnss-rate",
+            "1",
+            "--outage-series",
+            "20",
+            "--no-plots",
+            "--smooth",
+        ],
+        tmp_path,
+        "d20",
+    )
     assert len(s["outages"]) == 8
     assert s["mean_max_horizontal_error_m"] <= 5.0
     assert s["rms_horizontal_error_outside_m"] < 0.5
@@ -252,8 +348,9 @@ def test_drive_plain_thesis_filter_and_denoise(drive, drive15):  # noqa: F811
     filter (GNSS updates only) is worse on the same outages; wavelet de-noising with the
     thesis' levels runs on the drive (figures reported, not a goal)."""
     outs = navigate.outage_series(15, span=float(drive.gnss.t[-1] - drive.gnss.t[0]))
-    plain = navigate.summarize(navigate.run(drive, navigate.NavConfig(constraints=False),
-                                            outs, gnss_rate=1.0), drive, outs)
+    plain = navigate.summarize(
+        navigate.run(drive, navigate.NavConfig(constraints=False), outs, gnss_rate=1.0), drive, outs
+    )
     assert plain["mean_max_horizontal_error_m"] > 1.5 * drive15["mean_max_horizontal_error_m"]
     den = navigate.run(drive, navigate.NavConfig(denoise=navigate.Denoise()), outs, 1.0)
     sd = navigate.summarize(den, drive, outs)
@@ -271,8 +368,7 @@ def test_drive_mounting_calibration_matches_the_configuration(drive):  # noqa: F
         assert c["pitch_deg"] == pytest.approx(np.degrees(used.misalignment[1]), abs=0.1)
         assert c["azimuth_deg"] == pytest.approx(np.degrees(used.misalignment[2]), abs=0.25)
         assert c["lever_nhc_m"][1] == pytest.approx(used.lever_nhc[1], abs=0.05)
-        assert c["lever_nhc_vertical_m"][1] == pytest.approx(used.lever_nhc_vertical[1],
-                                                             abs=0.2)
+        assert c["lever_nhc_vertical_m"][1] == pytest.approx(used.lever_nhc_vertical[1], abs=0.2)
         assert c["lateral_residual_mps"] < 0.07
 
 
@@ -280,5 +376,5 @@ def test_cli_progress_bar_on_request(tmp_path, capsys):
     _nav(["--scenario", "kingston", "--no-plots", "--progress"], tmp_path, "kp")
     err = capsys.readouterr().err
     assert "nav [" in err and "%" in err and err.endswith("\n")
-    _nav(["--scenario", "kingston", "--no-plots"], tmp_path, "kq")     # not a terminal
+    _nav(["--scenario", "kingston", "--no-plots"], tmp_path, "kq")  # not a terminal
     assert "nav [" not in capsys.readouterr().err

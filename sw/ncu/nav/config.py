@@ -32,8 +32,8 @@ class Denoise:
     mode: str = "soft"
     model: str = "float"
     window: int = 75
-    gyro_full_scale: float = 250 * DEG       # [rad/s]
-    accel_full_scale: float = 4 * 9.80665    # [m/s^2]
+    gyro_full_scale: float = 250 * DEG  # [rad/s]
+    accel_full_scale: float = 4 * 9.80665  # [m/s^2]
 
 
 @dataclass(frozen=True)
@@ -42,37 +42,38 @@ class NavConfig:
     velocity window, whether to estimate the mounting) come from its nav.toml
     (`ncu.data.load`); `profile` and `estimate_mounting` here override them."""
 
-    precision: str = "float64"           # or "float32" (the embedded target)
-    constraints: bool = True             # NHC + ZUPT/ZARU (additions to the thesis)
-    gate: bool = True                    # GNSS innovation chi-square gate
-    gate_prob: float = 0.999             # de-weight above this quantile
-    reject_prob: float = 1 - 1e-7        # reject above this quantile
-    max_rejections: int = 3              # consecutive rejections before a reset ...
-    max_rejection_time: float = 15.0     # ... if corroborated, else after this long [s]
-    cov_period: float = 0.1              # covariance propagation interval [s]
-    nhc_period: float = 0.2              # [s]
-    nhc_sd: tuple = (0.1, 0.1)           # lateral, vertical [m/s]; None: axis not used
-    nhc_min_speed: float = 1.0           # [m/s]
-    zupt_period: float = 0.5             # [s], also the static window
-    zupt_sd: float = 0.01                # [m/s]
-    zupt_max_speed: float = 0.3          # GNSS speed (INS: 3x) must be below this [m/s]
-    static_gyro: float = 1.0 * DEG       # |window mean of corrected gyro| below [rad/s]
-    static_accel_sd: float = 0.2         # window sd of each accelerometer below [m/s^2]
-    static_force: float = 0.2            # smoothed horizontal specific force below [m/s^2]
-    static_force_tau: float = 0.3        # its smoothing time constant [s]
-    gnss_sd_scale: tuple = (1.0, 1.0)    # the receiver's sds times this (pos, vel)
+    precision: str = "float64"  # or "float32" (the embedded target)
+    constraints: bool = True  # NHC + ZUPT/ZARU (additions to the thesis)
+    gate: bool = True  # GNSS innovation chi-square gate
+    gate_prob: float = 0.999  # de-weight above this quantile
+    reject_prob: float = 1 - 1e-7  # reject above this quantile
+    max_rejections: int = 3  # consecutive rejections before a reset ...
+    max_rejection_time: float = 15.0  # ... if corroborated, else after this long [s]
+    cov_period: float = 0.1  # covariance propagation interval [s]
+    nhc_period: float = 0.2  # [s]
+    nhc_sd: tuple = (0.1, 0.1)  # lateral, vertical [m/s]; None: axis not used
+    nhc_min_speed: float = 1.0  # [m/s]
+    zupt_period: float = 0.5  # [s], also the static window
+    zupt_sd: float = 0.01  # [m/s]
+    zupt_max_speed: float = 0.3  # GNSS speed (INS: 3x) must be below this [m/s]
+    static_gyro: float = 1.0 * DEG  # |window mean of corrected gyro| below [rad/s]
+    static_accel_sd: float = 0.2  # window sd of each accelerometer below [m/s^2]
+    static_force: float = 0.2  # smoothed horizontal specific force below [m/s^2]
+    static_force_tau: float = 0.3  # its smoothing time constant [s]
+    gnss_sd_scale: tuple = (1.0, 1.0)  # the receiver's sds times this (pos, vel)
     gnss_sd_floor: tuple = (0.03, 0.03)  # position [m], velocity [m/s]
     gnss_sd_default: tuple = (2.0, 0.2)  # when the data gives none
-    quality_gain: dict = field(default_factory=lambda: {
-        Q_FIX: 1.0, Q_FLOAT: 3.0, Q_DGPS: 3.0, Q_SINGLE: 10.0, 0: 1.0})
-    align_speed: float = 0.7             # GNSS speed to take the heading from [m/s]
+    quality_gain: dict = field(
+        default_factory=lambda: {Q_FIX: 1.0, Q_FLOAT: 3.0, Q_DGPS: 3.0, Q_SINGLE: 10.0, 0: 1.0}
+    )
+    align_speed: float = 0.7  # GNSS speed to take the heading from [m/s]
     init_att_sd: tuple = (2 * DEG, 2 * DEG, 10 * DEG)
-    static_align_time: float = 10.0      # coarse levelling over at most this [s]
-    profile: str | ImuProfile | None = None   # PROFILES key or profile (default: the data's)
+    static_align_time: float = 10.0  # coarse levelling over at most this [s]
+    profile: str | ImuProfile | None = None  # PROFILES key or profile (default: the data's)
     # online estimation of the mounting pitch and azimuth (two more filter states);
     # None: as the data set says (nav.toml mounting.estimate, default on)
     estimate_mounting: bool | None = None
     mounting_noise: float = 0.001 * DEG  # random walk of the mounting states [rad/√s]
-    history_period: float = 1.0          # biases / covariance recorded every [s]
-    smooth: bool = False                 # record what the RTS smoother needs
+    history_period: float = 1.0  # biases / covariance recorded every [s]
+    smooth: bool = False  # record what the RTS smoother needs
     denoise: Denoise | None = None

@@ -21,8 +21,7 @@ from ncu.records import Q_FIX, Dataset
 # -- errors ---------------------------------------------------------------------------------
 
 
-def reference_track(ds: Dataset) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
-                                          str]:
+def reference_track(ds: Dataset) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, str]:
     """(t, lat, lon, h, source) the errors are measured against: truth.csv when the data
     has one (IMU point), else the GNSS epochs with a fixed solution where quality is
     known (RTK-fixed positions), else all GNSS epochs."""
@@ -40,15 +39,16 @@ def _solution_arrays(res: NavResult, smoothed: bool):
     return s.lat, s.lon, s.h, s.ant_lat, s.ant_lon, s.ant_h, s.v
 
 
-def horizontal_errors(res: NavResult, ds: Dataset, smoothed: bool = False
-                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
+def horizontal_errors(
+    res: NavResult, ds: Dataset, smoothed: bool = False
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, str]:
     """(t, north error, east error [m], source) of the solution (or the smoothed one)
     against the reference track, at the reference epochs inside the solution's span."""
     t, lat, lon, h, source = reference_track(ds)
     inside = (t >= res.t[0]) & (t <= res.t[-1])
     t, lat, lon, h = t[inside], lat[inside], lon[inside], h[inside]
     slat_, slon_, _, alat, alon, _, _ = _solution_arrays(res, smoothed)
-    if source == "truth":      # truth is the IMU point
+    if source == "truth":  # truth is the IMU point
         slat, slon = np.interp(t, res.t, slat_), np.interp(t, res.t, slon_)
     else:
         slat, slon = np.interp(t, res.t, alat), np.interp(t, res.t, alon)
@@ -58,26 +58,39 @@ def horizontal_errors(res: NavResult, ds: Dataset, smoothed: bool = False
     return t, dn, de, source
 
 
-def outage_errors(res: NavResult, ds: Dataset, outages, smoothed: bool = False
-                  ) -> tuple[list[dict], float | None, np.ndarray]:
+def outage_errors(
+    res: NavResult, ds: Dataset, outages, smoothed: bool = False
+) -> tuple[list[dict], float | None, np.ndarray]:
     """Per outage: max, rms, final horizontal error; the rms outside the outages; and
     the horizontal error at every reference epoch."""
     t, dn, de, _ = horizontal_errors(res, ds, smoothed)
     err = np.hypot(dn, de)
     out = []
-    for (s, ln), (a, b) in zip(outages, outage_windows(float(ds.gnss.t[0]), outages),
-                               strict=True):
+    for (s, ln), (a, b) in zip(outages, outage_windows(float(ds.gnss.t[0]), outages), strict=True):
         m = (t >= a) & (t < b)
         if not m.any():
-            out.append({"start": s, "length": ln, "max_horizontal_error_m": None,
-                        "rms_horizontal_error_m": None, "final_horizontal_error_m": None,
-                        "reference_epochs": 0})
+            out.append(
+                {
+                    "start": s,
+                    "length": ln,
+                    "max_horizontal_error_m": None,
+                    "rms_horizontal_error_m": None,
+                    "final_horizontal_error_m": None,
+                    "reference_epochs": 0,
+                }
+            )
             continue
         e = err[m]
-        out.append({"start": s, "length": ln, "max_horizontal_error_m": float(e.max()),
-                    "rms_horizontal_error_m": float(np.sqrt(np.mean(e ** 2))),
-                    "final_horizontal_error_m": float(e[-1]),
-                    "reference_epochs": int(m.sum())})
+        out.append(
+            {
+                "start": s,
+                "length": ln,
+                "max_horizontal_error_m": float(e.max()),
+                "rms_horizontal_error_m": float(np.sqrt(np.mean(e**2))),
+                "final_horizontal_error_m": float(e[-1]),
+                "reference_epochs": int(m.sum()),
+            }
+        )
     outside = ~in_windows(t, outage_windows(float(ds.gnss.t[0]), outages))
     rms_out = float(np.sqrt(np.mean(err[outside] ** 2))) if outside.any() else None
     return out, rms_out, err
@@ -112,21 +125,34 @@ def summarize(res: NavResult, ds: Dataset, outages) -> dict:
         "misalignment_deg": st["misalignment_deg"],
         "wall_time_s": st["wall_time_s"],
         "duration_s": st["duration_s"],
-        "gnss": {k: st.get(k, 0) for k in ("gnss_epochs", "gnss_used", "gnss_withheld",
-                                           "gnss_rejected_pos", "gnss_rejected_vel",
-                                           "gnss_deweighted_pos", "gnss_deweighted_vel",
-                                           "gnss_resets")},
+        "gnss": {
+            k: st.get(k, 0)
+            for k in (
+                "gnss_epochs",
+                "gnss_used",
+                "gnss_withheld",
+                "gnss_rejected_pos",
+                "gnss_rejected_vel",
+                "gnss_deweighted_pos",
+                "gnss_deweighted_vel",
+                "gnss_resets",
+            )
+        },
         "nhc_updates": st["nhc_updates"],
         "zupt_updates": st["zupt_updates"],
         "static_alignment": st["static_alignment"],
-        "heading_aligned_at_s": (st["heading_aligned_at"] - t_first
-                                 if st["heading_aligned_at"] is not None else None),
+        "heading_aligned_at_s": (
+            st["heading_aligned_at"] - t_first if st["heading_aligned_at"] is not None else None
+        ),
         "nees": nees(res, ds),
     }
     if res.smoothed is not None:
         so, srms, _ = outage_errors(res, ds, outages, smoothed=True)
-        s["smoothed"] = {"outages": so, "mean_max_horizontal_error_m": _mean_max(so),
-                         "rms_horizontal_error_outside_m": srms}
+        s["smoothed"] = {
+            "outages": so,
+            "mean_max_horizontal_error_m": _mean_max(so),
+            "rms_horizontal_error_outside_m": srms,
+        }
     return s
 
 
@@ -147,8 +173,11 @@ def nees(res: NavResult, ds: Dataset, windows: list | None = None) -> dict:
         ref_lat, ref_lon, ref_h = (np.interp(tq, tr, x) for x in (lat, lon, h))
         ref_v = np.column_stack([np.interp(tq, tr, vref[:, i]) for i in range(3)])
         sdp = sdv = np.zeros((len(tq), 3))
-        sol = (np.interp(tq, res.t, res.lat), np.interp(tq, res.t, res.lon),
-               np.interp(tq, res.t, res.h))
+        sol = (
+            np.interp(tq, res.t, res.lat),
+            np.interp(tq, res.t, res.lon),
+            np.interp(tq, res.t, res.h),
+        )
     else:
         # the reference epochs around each history epoch (both within 0.3 s): the
         # reference interpolated to it, the solution's antenna there
@@ -162,16 +191,27 @@ def nees(res: NavResult, ds: Dataset, windows: list | None = None) -> dict:
 
         def lerp(x):
             x = np.asarray(x)[gi]
-            return x[j - 1] * (1 - w) + x[j] * w if x.ndim == 1 else \
-                x[j - 1] * (1 - w)[:, None] + x[j] * w[:, None]
+            return (
+                x[j - 1] * (1 - w) + x[j] * w
+                if x.ndim == 1
+                else x[j - 1] * (1 - w)[:, None] + x[j] * w[:, None]
+            )
+
         ref_lat, ref_lon, ref_h, ref_v = lerp(g.lat), lerp(g.lon), lerp(g.h), lerp(g.v)
         sdp, sdv = np.nan_to_num(lerp(g.sd_pos)), np.nan_to_num(lerp(g.sd_vel))
-        sol = (np.interp(tq, res.t, res.ant_lat), np.interp(tq, res.t, res.ant_lon),
-               np.interp(tq, res.t, res.ant_h))
+        sol = (
+            np.interp(tq, res.t, res.ant_lat),
+            np.interp(tq, res.t, res.ant_lon),
+            np.interp(tq, res.t, res.ant_h),
+        )
     mm, nn = earth.radii(ref_lat)
-    e_pos = np.column_stack([(sol[0] - ref_lat) * (mm + ref_h),
-                             (sol[1] - ref_lon) * (nn + ref_h) * np.cos(ref_lat),
-                             sol[2] - ref_h])
+    e_pos = np.column_stack(
+        [
+            (sol[0] - ref_lat) * (mm + ref_h),
+            (sol[1] - ref_lon) * (nn + ref_h) * np.cos(ref_lat),
+            sol[2] - ref_h,
+        ]
+    )
     # a receiver velocity that is the mean over its window is compared with the solution
     # at the window's middle
     tv = tq - (0.5 * ds.gnss_vel_window if source != "truth" else 0.0)
@@ -181,8 +221,10 @@ def nees(res: NavResult, ds: Dataset, windows: list | None = None) -> dict:
     if windows is not None:
         ok &= in_windows(tq, windows)
     out: dict = {"epochs": int(ok.sum()), "reference": source}
-    for name, e, sl, r in (("position", e_pos, slice(0, 3), sdp[:, [1, 0, 2]]),
-                           ("velocity", e_vel, slice(3, 6), sdv)):
+    for name, e, sl, r in (
+        ("position", e_pos, slice(0, 3), sdp[:, [1, 0, 2]]),
+        ("velocity", e_vel, slice(3, 6), sdv),
+    ):
         vals = []
         for i in np.nonzero(ok)[0]:
             c = res.cov_pv[i][sl, sl] + np.diag(r[i] ** 2)
@@ -191,10 +233,12 @@ def nees(res: NavResult, ds: Dataset, windows: list | None = None) -> dict:
             continue
         a = np.array(vals)
         n = len(a)
-        out[name] = {"mean": float(a.mean()), "dof": 3,
-                     "bounds_95": [float(chi2.ppf(0.025, 3 * n) / n),
-                                   float(chi2.ppf(0.975, 3 * n) / n)],
-                     "fraction_above_95": float(np.mean(a > chi2.ppf(0.95, 3)))}
+        out[name] = {
+            "mean": float(a.mean()),
+            "dof": 3,
+            "bounds_95": [float(chi2.ppf(0.025, 3 * n) / n), float(chi2.ppf(0.975, 3 * n) / n)],
+            "fraction_above_95": float(np.mean(a > chi2.ppf(0.95, 3))),
+        }
     return out
 
 
@@ -208,16 +252,37 @@ def precision_difference(a: NavResult, b: NavResult) -> dict:
     dn = (a.lat - lat) * (m + a.h)
     de = (a.lon - lon) * (n + a.h) * np.cos(a.lat)
     dh = np.hypot(dn, de)
-    return {"max_horizontal_m": float(dh.max()),
-            "rms_horizontal_m": float(np.sqrt(np.mean(dh ** 2))),
-            "max_vertical_m": float(np.abs(a.h - h).max())}
+    return {
+        "max_horizontal_m": float(dh.max()),
+        "rms_horizontal_m": float(np.sqrt(np.mean(dh**2))),
+        "max_vertical_m": float(np.abs(a.h - h).max()),
+    }
 
 
 # -- files ----------------------------------------------------------------------------------
 
-SOLUTION_COLUMNS = ("t", "lat", "lon", "h", "vE", "vN", "vU", "roll", "pitch", "yaw",
-                    "ant_lat", "ant_lon", "ant_h", "outage", "sdN", "sdE", "sdU", "sdvE",
-                    "sdvN", "sdvU")
+SOLUTION_COLUMNS = (
+    "t",
+    "lat",
+    "lon",
+    "h",
+    "vE",
+    "vN",
+    "vU",
+    "roll",
+    "pitch",
+    "yaw",
+    "ant_lat",
+    "ant_lon",
+    "ant_h",
+    "outage",
+    "sdN",
+    "sdE",
+    "sdU",
+    "sdvE",
+    "sdvN",
+    "sdvU",
+)
 
 
 def write_solution(res: NavResult, path: Path | str, smoothed: bool = False) -> None:
@@ -231,13 +296,38 @@ def write_solution(res: NavResult, path: Path | str, smoothed: bool = False) -> 
     else:
         k = np.clip(np.searchsorted(res.bias_t, res.t, side="right") - 1, 0, None)
         sd = res.state_sd[k][:, :6] if len(res.bias_t) else np.full((len(res.t), 6), np.nan)
-    cols = np.column_stack([res.t, np.degrees(lat), np.degrees(lon), h, v,
-                            np.degrees(res.rpy), np.degrees(alat), np.degrees(alon), ah,
-                            res.in_outage.astype(int), sd])
-    fmt = ["%.4f", "%.10f", "%.10f", "%.4f", "%.4f", "%.4f", "%.4f", "%.4f", "%.4f", "%.4f",
-           "%.10f", "%.10f", "%.4f", "%d"] + ["%.4f"] * 6
-    np.savetxt(path, cols, fmt=fmt, delimiter=",", header=",".join(SOLUTION_COLUMNS),
-               comments="")
+    cols = np.column_stack(
+        [
+            res.t,
+            np.degrees(lat),
+            np.degrees(lon),
+            h,
+            v,
+            np.degrees(res.rpy),
+            np.degrees(alat),
+            np.degrees(alon),
+            ah,
+            res.in_outage.astype(int),
+            sd,
+        ]
+    )
+    fmt = [
+        "%.4f",
+        "%.10f",
+        "%.10f",
+        "%.4f",
+        "%.4f",
+        "%.4f",
+        "%.4f",
+        "%.4f",
+        "%.4f",
+        "%.4f",
+        "%.10f",
+        "%.10f",
+        "%.4f",
+        "%d",
+    ] + ["%.4f"] * 6
+    np.savetxt(path, cols, fmt=fmt, delimiter=",", header=",".join(SOLUTION_COLUMNS), comments="")
 
 
 def write_tracks(res: NavResult, ds: Dataset, out: Path, smoothed: bool = False) -> list[Path]:
@@ -253,14 +343,18 @@ def write_tracks(res: NavResult, ds: Dataset, out: Path, smoothed: bool = False)
 
 def format_summary(s: dict) -> str:
     """The summary as a short text report (plain numbers)."""
-    lines = [f"{s['data']}: {s['precision']}, constraints {'on' if s['constraints'] else 'off'}"
-             f", profile {s['profile']}, {s['states']} states, errors against "
-             f"{s['error_reference']}; settings: {s['settings']}"]
+    lines = [
+        f"{s['data']}: {s['precision']}, constraints {'on' if s['constraints'] else 'off'}"
+        f", profile {s['profile']}, {s['states']} states, errors against "
+        f"{s['error_reference']}; settings: {s['settings']}"
+    ]
     for d in s.get("defaults", []):
         lines.append(f"  default: {d}")
     sm = s.get("smoothed")
-    lines.append(f"  {'outage':>8} {'start s':>8} {'len s':>6} {'max m':>8} {'rms m':>8} "
-                 f"{'final m':>8}" + (f" {'smoothed max m':>15}" if sm else ""))
+    lines.append(
+        f"  {'outage':>8} {'start s':>8} {'len s':>6} {'max m':>8} {'rms m':>8} "
+        f"{'final m':>8}" + (f" {'smoothed max m':>15}" if sm else "")
+    )
     for i, o in enumerate(s["outages"], start=1):
         if o["max_horizontal_error_m"] is None:
             lines.append(f"  {i:>8} {o['start']:>8.1f} {o['length']:>6.1f}   (no reference)")
@@ -268,23 +362,32 @@ def format_summary(s: dict) -> str:
         extra = ""
         if sm and sm["outages"][i - 1]["max_horizontal_error_m"] is not None:
             extra = f" {sm['outages'][i - 1]['max_horizontal_error_m']:>15.2f}"
-        lines.append(f"  {i:>8} {o['start']:>8.1f} {o['length']:>6.1f} "
-                     f"{o['max_horizontal_error_m']:>8.2f} {o['rms_horizontal_error_m']:>8.2f} "
-                     f"{o['final_horizontal_error_m']:>8.2f}{extra}")
+        lines.append(
+            f"  {i:>8} {o['start']:>8.1f} {o['length']:>6.1f} "
+            f"{o['max_horizontal_error_m']:>8.2f} {o['rms_horizontal_error_m']:>8.2f} "
+            f"{o['final_horizontal_error_m']:>8.2f}{extra}"
+        )
 
     def f(x, unit="m"):
         return "-" if x is None else f"{x:.3f} {unit}"
-    lines.append(f"  mean max horizontal error over outages: "
-                 f"{f(s['mean_max_horizontal_error_m'])}"
-                 + (f" (smoothed {f(sm['mean_max_horizontal_error_m'])})" if sm else ""))
-    lines.append(f"  rms horizontal error outside outages:   "
-                 f"{f(s['rms_horizontal_error_outside_m'])}"
-                 + (f" (smoothed {f(sm['rms_horizontal_error_outside_m'])})" if sm else ""))
+
+    lines.append(
+        f"  mean max horizontal error over outages: "
+        f"{f(s['mean_max_horizontal_error_m'])}"
+        + (f" (smoothed {f(sm['mean_max_horizontal_error_m'])})" if sm else "")
+    )
+    lines.append(
+        f"  rms horizontal error outside outages:   "
+        f"{f(s['rms_horizontal_error_outside_m'])}"
+        + (f" (smoothed {f(sm['rms_horizontal_error_outside_m'])})" if sm else "")
+    )
     g = s["gnss"]
-    lines.append(f"  GNSS: {g['gnss_used']} used, {g['gnss_withheld']} withheld, rejected "
-                 f"{g['gnss_rejected_pos']} pos / {g['gnss_rejected_vel']} vel, de-weighted "
-                 f"{g['gnss_deweighted_pos']} / {g['gnss_deweighted_vel']}, resets "
-                 f"{g['gnss_resets']}; NHC {s['nhc_updates']}, ZUPT {s['zupt_updates']}")
+    lines.append(
+        f"  GNSS: {g['gnss_used']} used, {g['gnss_withheld']} withheld, rejected "
+        f"{g['gnss_rejected_pos']} pos / {g['gnss_rejected_vel']} vel, de-weighted "
+        f"{g['gnss_deweighted_pos']} / {g['gnss_deweighted_vel']}, resets "
+        f"{g['gnss_resets']}; NHC {s['nhc_updates']}, ZUPT {s['zupt_updates']}"
+    )
     if s["states"] > 15:
         p, a = s["misalignment_deg"][1], s["misalignment_deg"][2]
         lines.append(f"  mounting estimated online: pitch {p:.2f} deg, azimuth {a:.2f} deg")
@@ -292,19 +395,26 @@ def format_summary(s: dict) -> str:
     for part in ("position", "velocity"):
         if part in ne:
             x = ne[part]
-            lines.append(f"  NEES {part}: mean {x['mean']:.2f} (3 dof; 95 % bounds of the "
-                         f"mean {x['bounds_95'][0]:.2f}..{x['bounds_95'][1]:.2f}), "
-                         f"{100 * x['fraction_above_95']:.1f} % above the 95 % quantile")
-    lines.append(f"  {s['duration_s']:.1f} s of data in {s['wall_time_s']:.2f} s: "
-                 f"{s['realtime_factor']:.0f}x real time")
+            lines.append(
+                f"  NEES {part}: mean {x['mean']:.2f} (3 dof; 95 % bounds of the "
+                f"mean {x['bounds_95'][0]:.2f}..{x['bounds_95'][1]:.2f}), "
+                f"{100 * x['fraction_above_95']:.1f} % above the 95 % quantile"
+            )
+    lines.append(
+        f"  {s['duration_s']:.1f} s of data in {s['wall_time_s']:.2f} s: "
+        f"{s['realtime_factor']:.0f}x real time"
+    )
     if "precision_difference" in s:
         d = s["precision_difference"]
-        lines.append(f"  float32 vs float64: max {d['max_horizontal_m'] * 100:.2f} cm, rms "
-                     f"{d['rms_horizontal_m'] * 100:.2f} cm horizontal")
+        lines.append(
+            f"  float32 vs float64: max {d['max_horizontal_m'] * 100:.2f} cm, rms "
+            f"{d['rms_horizontal_m'] * 100:.2f} cm horizontal"
+        )
     return "\n".join(lines)
 
 
 # -- the evaluation protocol ----------------------------------------------------------------
+
 
 @dataclass(frozen=True)
 class EvalPlan:
@@ -312,24 +422,36 @@ class EvalPlan:
     series (from the split every 3 L) and a Monte-Carlo over starts every mc_step s."""
 
     lengths: tuple[float, ...] = (15.0, 20.0)
-    split: float = 0.5              # fraction of the GNSS span used for the parameters
+    split: float = 0.5  # fraction of the GNSS span used for the parameters
     mc_step: float = 5.0
     end_margin: float = 30.0
     gnss_rate: float | None = 1.0
     smooth: bool = True
-    calibrate: bool = True          # estimate time offset and mounting on the first part
+    calibrate: bool = True  # estimate time offset and mounting on the first part
 
 
 def _stats(x: list[float | None]) -> dict:
     a = np.array([v for v in x if v is not None and math.isfinite(v)])
     if len(a) == 0:
         return {"n": 0}
-    return {"n": int(len(a)), "mean": float(a.mean()), "median": float(np.median(a)),
-            "p95": float(np.percentile(a, 95)), "max": float(a.max())}
+    return {
+        "n": int(len(a)),
+        "mean": float(a.mean()),
+        "median": float(np.median(a)),
+        "p95": float(np.percentile(a, 95)),
+        "max": float(a.max()),
+    }
 
 
-def monte_carlo(ds: Dataset, cfg: NavConfig, length: float, starts: list[float],
-                gnss_rate: float | None, smooth: bool = False, **nav_kw) -> dict:
+def monte_carlo(
+    ds: Dataset,
+    cfg: NavConfig,
+    length: float,
+    starts: list[float],
+    gnss_rate: float | None,
+    smooth: bool = False,
+    **nav_kw,
+) -> dict:
     """Maximum horizontal error of one outage of `length` s at each start (seconds after
     the first GNSS epoch): one aided run, forked at each start into a run with that
     outage (the causal filter); with `smooth`, each fork runs on to the end of the data
@@ -360,8 +482,12 @@ def monte_carlo(ds: Dataset, cfg: NavConfig, length: float, starts: list[float],
             t, dn, de, _ = horizontal_errors(r, ds, smoothed=True)
             m = (t >= win[0]) & (t < win[1])
             smoothed.append(float(np.hypot(dn, de)[m].max()) if m.any() else None)
-    out = {"length": length, "starts": list(starts), "max_horizontal_error_m": causal,
-           "causal": _stats(causal)}
+    out = {
+        "length": length,
+        "starts": list(starts),
+        "max_horizontal_error_m": causal,
+        "causal": _stats(causal),
+    }
     if smooth:
         out["smoothed_max_horizontal_error_m"] = smoothed
         out["smoothed"] = _stats(smoothed)
@@ -382,12 +508,18 @@ def calibrate(ds: Dataset, until: float, gnss_rate: float | None = None) -> tupl
     head = truncate(shifted, until)
     mnt = calibration.mounting(head, gnss_rate)["all"]
     m = ds.mounting
-    mounting = replace(m, misalignment=(0.0, math.radians(mnt["pitch_deg"]),
-                                        math.radians(mnt["azimuth_deg"])),
-                       lever_nhc=tuple(mnt["lever_nhc_m"]),
-                       lever_nhc_vertical=tuple(mnt["lever_nhc_vertical_m"]))
-    est = {"window_end_s": until - float(ds.gnss.t[0]), "imu_time_shift_s": lag["lag_s"],
-           "time_shift_corr": lag["corr"], "mounting": mnt}
+    mounting = replace(
+        m,
+        misalignment=(0.0, math.radians(mnt["pitch_deg"]), math.radians(mnt["azimuth_deg"])),
+        lever_nhc=tuple(mnt["lever_nhc_m"]),
+        lever_nhc_vertical=tuple(mnt["lever_nhc_vertical_m"]),
+    )
+    est = {
+        "window_end_s": until - float(ds.gnss.t[0]),
+        "imu_time_shift_s": lag["lag_s"],
+        "time_shift_corr": lag["corr"],
+        "mounting": mnt,
+    }
     return replace(shifted, mounting=mounting), est
 
 
@@ -398,8 +530,9 @@ def truncate(ds: Dataset, until: float) -> Dataset:
     mi, mg = ds.imu.t <= until, ds.gnss.t <= until
     imu = ImuData(ds.imu.t[mi], ds.imu.w[mi], ds.imu.f[mi])
     g = ds.gnss
-    gnss = GnssData(*(getattr(g, k)[mg] for k in
-                      ("t", "lat", "lon", "h", "v", "sd_pos", "sd_vel", "quality")))
+    gnss = GnssData(
+        *(getattr(g, k)[mg] for k in ("t", "lat", "lon", "h", "v", "sd_pos", "sd_vel", "quality"))
+    )
     truth = None
     if ds.truth is not None:
         tr = ds.truth
@@ -416,31 +549,49 @@ def evaluate(ds: Dataset, cfg: NavConfig, plan: EvalPlan, **nav_kw) -> dict:
     t0 = float(ds.gnss.t[0])
     span = float(ds.gnss.t[-1] - t0)
     split = plan.split * span
-    report: dict = {"data": ds.name, "settings": ds.source, "defaults": list(ds.defaults),
-                    "split_s": split, "gnss_rate_hz": plan.gnss_rate,
-                    "precision": cfg.precision, "lengths": {}}
+    report: dict = {
+        "data": ds.name,
+        "settings": ds.source,
+        "defaults": list(ds.defaults),
+        "split_s": split,
+        "gnss_rate_hz": plan.gnss_rate,
+        "precision": cfg.precision,
+        "lengths": {},
+    }
     if plan.calibrate:
         ds, est = calibrate(ds, t0 + split)
         report["calibration"] = est
     for ln in plan.lengths:
-        series = outage_series(ln, start=split, period=3 * ln, end_margin=plan.end_margin,
-                               span=span)
+        series = outage_series(
+            ln, start=split, period=3 * ln, end_margin=plan.end_margin, span=span
+        )
         if not series:
-            raise ValueError(f"no {ln:g} s outage fits between the split at {split:.1f} s "
-                             f"and {plan.end_margin:g} s before the end ({span:.1f} s)")
+            raise ValueError(
+                f"no {ln:g} s outage fits between the split at {split:.1f} s "
+                f"and {plan.end_margin:g} s before the end ({span:.1f} s)"
+            )
         res = run(ds, replace(cfg, smooth=plan.smooth), series, plan.gnss_rate, **nav_kw)
         s = summarize(res, ds, series)
         windows = outage_windows(t0, series)
         starts = list(np.arange(split, span - plan.end_margin - ln + 1e-9, plan.mc_step))
-        mc = monte_carlo(ds, cfg, ln, [float(x) for x in starts], plan.gnss_rate,
-                         smooth=False, **nav_kw)
-        entry = {"series": {k: s[k] for k in ("outages", "mean_max_horizontal_error_m",
-                                               "rms_horizontal_error_outside_m")},
-                 "monte_carlo": mc,
-                 "nees_outages": nees(res, ds, windows),
-                 "nees_all": s["nees"],
-                 "misalignment_deg": s["misalignment_deg"],
-                 "gnss": s["gnss"]}
+        mc = monte_carlo(
+            ds, cfg, ln, [float(x) for x in starts], plan.gnss_rate, smooth=False, **nav_kw
+        )
+        entry = {
+            "series": {
+                k: s[k]
+                for k in (
+                    "outages",
+                    "mean_max_horizontal_error_m",
+                    "rms_horizontal_error_outside_m",
+                )
+            },
+            "monte_carlo": mc,
+            "nees_outages": nees(res, ds, windows),
+            "nees_all": s["nees"],
+            "misalignment_deg": s["misalignment_deg"],
+            "gnss": s["gnss"],
+        }
         if "smoothed" in s:
             entry["smoothed"] = s["smoothed"]
         report["lengths"][f"{ln:g}"] = entry
@@ -448,19 +599,25 @@ def evaluate(ds: Dataset, cfg: NavConfig, plan: EvalPlan, **nav_kw) -> dict:
 
 
 def format_eval(r: dict) -> str:
-    lines = [f"{r['data']}: evaluation protocol, parameters from the first "
-             f"{r['split_s']:.1f} s, outages after it; settings: {r['settings']}"]
+    lines = [
+        f"{r['data']}: evaluation protocol, parameters from the first "
+        f"{r['split_s']:.1f} s, outages after it; settings: {r['settings']}"
+    ]
     for d in r.get("defaults", []):
         lines.append(f"  default: {d}")
     c = r.get("calibration")
     if c:
         m = c["mounting"]
-        lines.append(f"  estimated on the first part: IMU time shift {c['imu_time_shift_s']:.4f}"
-                     f" s, mounting pitch {m['pitch_deg']:.2f} deg, azimuth "
-                     f"{m['azimuth_deg']:.2f} deg")
-    lines.append(f"  {'L s':>5} {'series n':>8} {'mean max m':>10} {'smoothed m':>10} "
-                 f"{'MC n':>5} {'MC mean':>8} {'MC median':>9} {'MC p95':>7} "
-                 f"{'NEES pos':>8} {'NEES vel':>8}")
+        lines.append(
+            f"  estimated on the first part: IMU time shift {c['imu_time_shift_s']:.4f}"
+            f" s, mounting pitch {m['pitch_deg']:.2f} deg, azimuth "
+            f"{m['azimuth_deg']:.2f} deg"
+        )
+    lines.append(
+        f"  {'L s':>5} {'series n':>8} {'mean max m':>10} {'smoothed m':>10} "
+        f"{'MC n':>5} {'MC mean':>8} {'MC median':>9} {'MC p95':>7} "
+        f"{'NEES pos':>8} {'NEES vel':>8}"
+    )
     for ln, e in r["lengths"].items():
         mc = e["monte_carlo"]["causal"]
         sm = e.get("smoothed", {}).get("mean_max_horizontal_error_m")
@@ -472,5 +629,6 @@ def format_eval(r: dict) -> str:
             f"{mc.get('mean', math.nan):>8.3f} {mc.get('median', math.nan):>9.3f} "
             f"{mc.get('p95', math.nan):>7.3f} "
             f"{ne.get('position', {}).get('mean', math.nan):>8.2f} "
-            f"{ne.get('velocity', {}).get('mean', math.nan):>8.2f}")
+            f"{ne.get('velocity', {}).get('mean', math.nan):>8.2f}"
+        )
     return "\n".join(lines)

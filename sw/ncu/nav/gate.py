@@ -52,7 +52,7 @@ class IntegrityGate:
         self.consecutive: dict[str, int] = {}
         self.streak_start: dict[str, float] = {}
         self.streak_other_bad: dict[str, bool] = {}
-        self.log: list = []          # (t, block, d2, action) when the test fired
+        self.log: list = []  # (t, block, d2, action) when the test fired
         self.counts: dict[str, int] = {}
 
     def copy(self) -> IntegrityGate:
@@ -66,8 +66,9 @@ class IntegrityGate:
     def _count(self, key: str) -> None:
         self.counts[key] = self.counts.get(key, 0) + 1
 
-    def check(self, t: float, y: np.ndarray, S: np.ndarray, s_inv: np.ndarray,
-              blocks: list[Block]) -> Decision:
+    def check(
+        self, t: float, y: np.ndarray, S: np.ndarray, s_inv: np.ndarray, blocks: list[Block]
+    ) -> Decision:
         cfg = self.cfg
         n = len(y)
         dec = Decision(np.ones(n, dtype=bool), np.ones(n), [], kalman.mahalanobis2(y, s_inv))
@@ -75,8 +76,12 @@ class IntegrityGate:
             for b in blocks:
                 self.consecutive[b.name] = 0
             return dec
-        d2s = {b.name: kalman.mahalanobis2(y[b.rows], self.inverse(
-            S[np.ix_(b.rows, b.rows)], dtype=self.dtype)) for b in blocks}
+        d2s = {
+            b.name: kalman.mahalanobis2(
+                y[b.rows], self.inverse(S[np.ix_(b.rows, b.rows)], dtype=self.dtype)
+            )
+            for b in blocks
+        }
         for b in blocks:
             nb = len(b.rows)
             d2 = d2s[b.name]
@@ -98,8 +103,11 @@ class IntegrityGate:
                     self.streak_start[b.name] = t
                     self.streak_other_bad[b.name] = other_bad
                 lasting = cons >= cfg.max_rejections
-                corroborated = self.streak_other_bad.get(b.name, False) or not others or \
-                    t - self.streak_start[b.name] >= cfg.max_rejection_time
+                corroborated = (
+                    self.streak_other_bad.get(b.name, False)
+                    or not others
+                    or t - self.streak_start[b.name] >= cfg.max_rejection_time
+                )
                 if lasting and corroborated:
                     dec.resets.append((b, np.asarray(y[b.rows], dtype=float)))
                     self._count("resets")

@@ -22,15 +22,15 @@ from ncu.imu import DEG
 from ncu.mechanization import Strapdown
 from ncu.nav.gate import Block
 
-MOUNT = slice(15, 17)       # mounting pitch, azimuth errors [rad] (when estimated)
+MOUNT = slice(15, 17)  # mounting pitch, azimuth errors [rad] (when estimated)
 
 
 @dataclass(frozen=True)
 class Measurement:
     name: str
-    y: np.ndarray            # innovation h(x) - z
-    H: np.ndarray            # [m, n]
-    R: np.ndarray            # [m, m]
+    y: np.ndarray  # innovation h(x) - z
+    H: np.ndarray  # [m, n]
+    R: np.ndarray  # [m, m]
     blocks: tuple[Block, ...] = ()
 
 
@@ -38,7 +38,7 @@ def _pad(H: np.ndarray, n: int) -> np.ndarray:
     if H.shape[1] == n:
         return H
     out = np.zeros((H.shape[0], n))
-    out[:, :H.shape[1]] = H
+    out[:, : H.shape[1]] = H
     return out
 
 
@@ -48,9 +48,19 @@ def _cross(a, b) -> np.ndarray:
     return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])
 
 
-def gnss(sd: Strapdown, n: int, lever: np.ndarray, lat: float, lon: float, h: float,
-         v: np.ndarray, sd_pos_enu: np.ndarray, sd_vel_enu: np.ndarray,
-         w_b: np.ndarray, dv_window: np.ndarray) -> Measurement:
+def gnss(
+    sd: Strapdown,
+    n: int,
+    lever: np.ndarray,
+    lat: float,
+    lon: float,
+    h: float,
+    v: np.ndarray,
+    sd_pos_enu: np.ndarray,
+    sd_vel_enu: np.ndarray,
+    w_b: np.ndarray,
+    dv_window: np.ndarray,
+) -> Measurement:
     """GNSS position (north, east, up rows) of the antenna at C_b^l lever from the IMU,
     and the velocity rows that the epoch has (v - dv_window: the INS mean over the
     receiver's window, plus the lever arm's rotation)."""
@@ -63,7 +73,7 @@ def gnss(sd: Strapdown, n: int, lever: np.ndarray, lat: float, lon: float, h: fl
     d_u = hh - h + arm[2]
     sdp = np.asarray(sd_pos_enu)[[1, 0, 2]]
     H = np.zeros((6, n))
-    H[0:3, :kalman.N_STATES] = kalman.gnss_position_h(c_bl, lever)
+    H[0:3, : kalman.N_STATES] = kalman.gnss_position_h(c_bl, lever)
     H[3:6, kalman.VEL] = np.eye(3)
     blocks = [Block("pos", np.arange(3), kalman.POS)]
     vrows = np.isfinite(v)
@@ -74,12 +84,18 @@ def gnss(sd: Strapdown, n: int, lever: np.ndarray, lat: float, lon: float, h: fl
         R = np.diag(np.r_[sdp, np.asarray(sd_vel_enu)[vrows]] ** 2)
         blocks.append(Block("vel", np.arange(3, len(rows)), kalman.VEL))
         return Measurement("gnss", y, H[rows], R, tuple(blocks))
-    return Measurement("gnss", np.array([d_n, d_e, d_u]), H[:3], np.diag(sdp ** 2),
-                       tuple(blocks))
+    return Measurement("gnss", np.array([d_n, d_e, d_u]), H[:3], np.diag(sdp**2), tuple(blocks))
 
 
-def nhc(sd: Strapdown, n: int, w_b: np.ndarray, misalignment: np.ndarray, axes: list[int],
-        levers: np.ndarray, r: np.ndarray) -> Measurement:
+def nhc(
+    sd: Strapdown,
+    n: int,
+    w_b: np.ndarray,
+    misalignment: np.ndarray,
+    axes: list[int],
+    levers: np.ndarray,
+    r: np.ndarray,
+) -> Measurement:
     """Non-holonomic constraints: the velocity of the reference point (IMU + lever) of
     each used vehicle axis (0 lateral, 2 vertical) is zero, C_b^v = C(misalignment)ᵀ.
     With n > 15 the mounting pitch and azimuth are states: their columns are the
@@ -92,35 +108,43 @@ def nhc(sd: Strapdown, n: int, w_b: np.ndarray, misalignment: np.ndarray, axes: 
         vb = c_bl.T @ sd.v
         u = np.array([vb + _cross(w_b, lv) for lv in levers])
         d = 1e-4
-        for j, ang in ((0, 1), (1, 2)):         # states: pitch, azimuth
+        for j, ang in ((0, 1), (1, 2)):  # states: pitch, azimuth
             mp, mm = np.array(misalignment, float), np.array(misalignment, float)
             mp[ang] += d
             mm[ang] -= d
-            dr = (attitude.dcm_from_euler(*mp).T[axes]
-                  - attitude.dcm_from_euler(*mm).T[axes]) / (2 * d)
+            dr = (attitude.dcm_from_euler(*mp).T[axes] - attitude.dcm_from_euler(*mm).T[axes]) / (
+                2 * d
+            )
             H[:, MOUNT.start + j] = np.einsum("ij,ij->i", dr, u)
     return Measurement("nhc", y, H, r)
 
 
-def zupt(sd: Strapdown, n: int, gyro_bias: np.ndarray, w_mean: np.ndarray,
-         w_sd: np.ndarray, n_window: int, zupt_sd: float) -> Measurement:
+def zupt(
+    sd: Strapdown,
+    n: int,
+    gyro_bias: np.ndarray,
+    w_mean: np.ndarray,
+    w_sd: np.ndarray,
+    n_window: int,
+    zupt_sd: float,
+) -> Measurement:
     """Zero velocity (ZUPT) and zero angular rate (ZARU: the corrected gyro window mean
     equals the Earth rate in body axes) at standstill."""
     c_lb = sd.dcm().T
     lat = sd.lat
-    w_exp = c_lb @ np.array([0.0, earth.OMEGA_E * math.cos(lat),
-                             earth.OMEGA_E * math.sin(lat)])
+    w_exp = c_lb @ np.array([0.0, earth.OMEGA_E * math.cos(lat), earth.OMEGA_E * math.sin(lat)])
     wm = np.asarray(w_mean) - gyro_bias
     H = np.zeros((6, n))
     H[0:3, kalman.VEL] = np.eye(3)
     H[3:6, kalman.GYRO] = np.eye(3)
     r_zaru = np.maximum(2.0 * np.asarray(w_sd) / math.sqrt(n_window), 0.01 * DEG) ** 2
-    R = np.diag(np.r_[np.full(3, zupt_sd ** 2), r_zaru])
+    R = np.diag(np.r_[np.full(3, zupt_sd**2), r_zaru])
     return Measurement("zupt", np.r_[sd.v, wm - w_exp], H, R)
 
 
-def heading(sd: Strapdown, n: int, v_enu: np.ndarray, mount_azimuth: float,
-            sd_v: float) -> Measurement:
+def heading(
+    sd: Strapdown, n: int, v_enu: np.ndarray, mount_azimuth: float, sd_v: float
+) -> Measurement:
     """The azimuth of the vehicle from the GNSS track: y = (body azimuth + mounting
     azimuth) - track, sd from the velocity noise over the speed (plus 2 deg of side
     slip). eps_U is the azimuth error (Strapdown.correct with eps_U = e turns the
@@ -133,5 +157,4 @@ def heading(sd: Strapdown, n: int, v_enu: np.ndarray, mount_azimuth: float,
     H[0, 8] = 1.0
     if n > kalman.N_STATES:
         H[0, MOUNT.start + 1] = 1.0
-    return Measurement("heading", np.array([y]), H,
-                       np.array([[(sd_v / sp) ** 2 + (2 * DEG) ** 2]]))
+    return Measurement("heading", np.array([y]), H, np.array([[(sd_v / sp) ** 2 + (2 * DEG) ** 2]]))

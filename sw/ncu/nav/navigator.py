@@ -55,12 +55,21 @@ from ncu.nav.gate import IntegrityGate
 from ncu.nav.result import NavResult
 from ncu.records import Dataset
 
-STAT_KEYS = ("gnss_used", "gnss_rejected_pos", "gnss_rejected_vel", "gnss_deweighted_pos",
-             "gnss_deweighted_vel", "gnss_resets", "nhc_updates", "nhc_rejected",
-             "zupt_updates")
+STAT_KEYS = (
+    "gnss_used",
+    "gnss_rejected_pos",
+    "gnss_rejected_vel",
+    "gnss_deweighted_pos",
+    "gnss_deweighted_vel",
+    "gnss_resets",
+    "nhc_updates",
+    "nhc_rejected",
+    "zupt_updates",
+)
 
 
 # -- GNSS selection ---------------------------------------------------------------------
+
 
 def thin_mask(t: np.ndarray, rate: float | None) -> np.ndarray:
     """Epochs kept when GNSS is thinned to `rate` Hz: the first, then each epoch at least
@@ -78,8 +87,14 @@ def thin_mask(t: np.ndarray, rate: float | None) -> np.ndarray:
     return keep
 
 
-def outage_series(length: float, *, start: float = 40.0, period: float | None = None,
-                  end_margin: float = 30.0, span: float) -> list[tuple[float, float]]:
+def outage_series(
+    length: float,
+    *,
+    start: float = 40.0,
+    period: float | None = None,
+    end_margin: float = 30.0,
+    span: float,
+) -> list[tuple[float, float]]:
     """Forced outages of `length` s from `start` s after the first GNSS epoch, one every
     `period` (default 3 x length) s, each ending at least `end_margin` s before the
     last epoch (`span` = last - first epoch time)."""
@@ -109,11 +124,14 @@ def check_outages(outages, span: float) -> None:
     ValueError with the numbers."""
     for s, ln in outages:
         if s < 0 or ln <= 0 or s + ln > span + 1e-9:
-            raise ValueError(f"outage {s:g}:{ln:g} is outside the data (GNSS spans "
-                             f"0 to {span:.1f} s after its first epoch)")
+            raise ValueError(
+                f"outage {s:g}:{ln:g} is outside the data (GNSS spans "
+                f"0 to {span:.1f} s after its first epoch)"
+            )
 
 
 # -- IMU pre-processing -------------------------------------------------------------------
+
 
 def denoise_imu(w: np.ndarray, f: np.ndarray, cfg: Denoise) -> tuple[np.ndarray, np.ndarray]:
     """Wavelet de-noising per channel in non-overlapping windows (DESIGN.md §4.2)."""
@@ -125,23 +143,27 @@ def denoise_imu(w: np.ndarray, f: np.ndarray, cfg: Denoise) -> tuple[np.ndarray,
         if not levels:
             continue
         arr, fs = (w, cfg.gyro_full_scale) if i < 3 else (f, cfg.accel_full_scale)
-        arr[:, i % 3] = denoise_signal(arr[:, i % 3], levels, mode=cfg.mode, model=cfg.model,
-                                       window=cfg.window, full_scale=fs)
+        arr[:, i % 3] = denoise_signal(
+            arr[:, i % 3], levels, mode=cfg.mode, model=cfg.model, window=cfg.window, full_scale=fs
+        )
     return w, f
 
 
-def static_flags(w: np.ndarray, f: np.ndarray, n: int, accel_sd_thr: float
-                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+def static_flags(
+    w: np.ndarray, f: np.ndarray, n: int, accel_sd_thr: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Causal IMU statistics over the trailing `n` samples: (quiet [N] bool: every
     accelerometer's window sd below accel_sd_thr, window mean of the gyro [N,3], window
     sd of the gyro [N,3], window sd of the accelerometers [N,3])."""
+
     def trailing(x):
         c = np.cumsum(np.vstack([np.zeros((1, x.shape[1])), x]), axis=0)
         s = np.empty_like(x)
-        s[n - 1:] = (c[n:] - c[:-n]) / n
+        s[n - 1 :] = (c[n:] - c[:-n]) / n
         k = np.arange(1, min(n - 1, len(x)) + 1)
-        s[:len(k)] = c[k] / k[:, None]
+        s[: len(k)] = c[k] / k[:, None]
         return s
+
     wm = trailing(w)
     wsd = np.sqrt(np.maximum(trailing(w * w) - wm * wm, 0.0))
     fm = trailing(f)
@@ -163,8 +185,10 @@ class _Progress:
             return
         self.next = k + max(1, self.total // 100)
         frac = k / self.total
-        sys.stderr.write(f"\rnav [{'#' * int(30 * frac):<30}] {100 * frac:5.1f}% "
-                         f"{time.perf_counter() - self.t0:5.1f} s")
+        sys.stderr.write(
+            f"\rnav [{'#' * int(30 * frac):<30}] {100 * frac:5.1f}% "
+            f"{time.perf_counter() - self.t0:5.1f} s"
+        )
         sys.stderr.flush()
 
     def done(self) -> None:
@@ -179,15 +203,24 @@ class Alignment:
     roll: float
     pitch: float
     azimuth: float
-    aligned: bool            # heading known (moving at the start)
-    static: bool             # coarse levelling over an initial standstill
+    aligned: bool  # heading known (moving at the start)
+    static: bool  # coarse levelling over an initial standstill
     gyro_bias: np.ndarray
     accel_bias: np.ndarray
 
 
-def initial_alignment(ds: Dataset, cfg: NavConfig, gi: int, k0: int, quiet: np.ndarray,
-                      w: np.ndarray, f: np.ndarray, imu_rate: float, n_win: int,
-                      mount_azimuth: float) -> Alignment:
+def initial_alignment(
+    ds: Dataset,
+    cfg: NavConfig,
+    gi: int,
+    k0: int,
+    quiet: np.ndarray,
+    w: np.ndarray,
+    f: np.ndarray,
+    imu_rate: float,
+    n_win: int,
+    mount_azimuth: float,
+) -> Alignment:
     """Initial state from the data alone: velocity from the GNSS epoch `gi`; if the IMU
     is at rest from sample k0 on (at least 1 s, at most static_align_time), roll and
     pitch from accelerometer levelling and the gyro biases from the mean rates (minus
@@ -198,8 +231,7 @@ def initial_alignment(ds: Dataset, cfg: NavConfig, gi: int, k0: int, quiet: np.n
     g = ds.gnss
     lat, h = float(g.lat[gi]), float(g.h[gi])
     v0 = g.v[gi] if np.all(np.isfinite(g.v[gi])) else np.zeros(3)
-    kmax = min(int(np.searchsorted(ds.imu.t, ds.imu.t[k0] + cfg.static_align_time)),
-               len(quiet))
+    kmax = min(int(np.searchsorted(ds.imu.t, ds.imu.t[k0] + cfg.static_align_time)), len(quiet))
     k_end = k0 + n_win - 1
     while k_end < kmax and quiet[k_end]:
         k_end += 1
@@ -217,15 +249,17 @@ def initial_alignment(ds: Dataset, cfg: NavConfig, gi: int, k0: int, quiet: np.n
         v0 = np.zeros(3)
     aligned = math.hypot(v0[0], v0[1]) >= cfg.align_speed
     azimuth = (math.atan2(v0[0], v0[1]) - mount_azimuth) if aligned else 0.0
-    return Alignment(np.array(v0, dtype=float), roll, pitch, azimuth, aligned, static,
-                     gyro_bias, accel_bias)
+    return Alignment(
+        np.array(v0, dtype=float), roll, pitch, azimuth, aligned, static, gyro_bias, accel_bias
+    )
 
 
 class _Inputs:
     """The read-only inputs of a run, shared by a navigator and its forks."""
 
-    def __init__(self, ds: Dataset, cfg: NavConfig, gnss_rate: float | None,
-                 denoiser: DenoiseFn) -> None:
+    def __init__(
+        self, ds: Dataset, cfg: NavConfig, gnss_rate: float | None, denoiser: DenoiseFn
+    ) -> None:
         g, t_imu = ds.gnss, ds.imu.t
         self.ds = ds
         self.t_first = float(g.t[0])
@@ -240,16 +274,19 @@ class _Inputs:
         self.imu_rate = 1.0 / float(np.median(np.diff(t_imu)))
         self.n_win = max(2, int(round(cfg.zupt_period * self.imu_rate)))
         self.quiet, self.w_mean, self.w_sd, self.f_sd = static_flags(
-            w_in, f_in, self.n_win, cfg.static_accel_sd)
+            w_in, f_in, self.n_win, cfg.static_accel_sd
+        )
         self.tl, self.wl, self.fl = t_imu.tolist(), w_in.tolist(), f_in.tolist()
         self.quiet_l = self.quiet.tolist()
         # GNSS sds with the configured scale, defaults for missing ones and floors (ENU)
         sdp = g.sd_pos * cfg.gnss_sd_scale[0]
-        self.sd_pos = np.maximum(np.where(np.isfinite(sdp), sdp, cfg.gnss_sd_default[0]),
-                                 cfg.gnss_sd_floor[0])
+        self.sd_pos = np.maximum(
+            np.where(np.isfinite(sdp), sdp, cfg.gnss_sd_default[0]), cfg.gnss_sd_floor[0]
+        )
         sdv = g.sd_vel * cfg.gnss_sd_scale[1]
-        self.sd_vel = np.maximum(np.where(np.isfinite(sdv), sdv, cfg.gnss_sd_default[1]),
-                                 cfg.gnss_sd_floor[1])
+        self.sd_vel = np.maximum(
+            np.where(np.isfinite(sdv), sdv, cfg.gnss_sd_default[1]), cfg.gnss_sd_floor[1]
+        )
         self.gain = np.array([cfg.quality_gain.get(int(q), 1.0) for q in g.quality])
 
 
@@ -262,9 +299,17 @@ class Navigator:
     `denoiser` are the matrix inverse and IMU de-noiser the filter uses (see the module
     docstring)."""
 
-    def __init__(self, ds: Dataset, cfg: NavConfig | None = None, outages=(),
-                 gnss_rate: float | None = None, *, inverse: InverseFn = gauss_jordan_inv,
-                 denoiser: DenoiseFn = denoise_imu, progress: bool = False) -> None:
+    def __init__(
+        self,
+        ds: Dataset,
+        cfg: NavConfig | None = None,
+        outages=(),
+        gnss_rate: float | None = None,
+        *,
+        inverse: InverseFn = gauss_jordan_inv,
+        denoiser: DenoiseFn = denoise_imu,
+        progress: bool = False,
+    ) -> None:
         cfg = cfg or NavConfig()
         self.wall0 = time.perf_counter()
         if cfg.precision not in ("float64", "float32"):
@@ -282,8 +327,7 @@ class Navigator:
         if len(inp.usable) == 0:
             raise ValueError("no usable GNSS epoch inside the IMU data")
         # the first usable epoch outside the outages initialises the state
-        free = [int(i) for i in inp.usable
-                if not in_windows(np.array([g.t[i]]), self.windows)[0]]
+        free = [int(i) for i in inp.usable if not in_windows(np.array([g.t[i]]), self.windows)[0]]
         if not free:
             raise ValueError("no GNSS epoch outside the outages")
         gi0 = free[0]
@@ -296,19 +340,39 @@ class Navigator:
         self.n = kalman.N_STATES + (2 if est and cfg.constraints else 0)
         m = ds.mounting
         self.misalignment = np.array(m.misalignment, dtype=float)
-        al = initial_alignment(ds, cfg, gi0, k0, inp.quiet, inp.w_in, inp.f_in, inp.imu_rate,
-                               inp.n_win, float(self.misalignment[2]))
+        al = initial_alignment(
+            ds,
+            cfg,
+            gi0,
+            k0,
+            inp.quiet,
+            inp.w_in,
+            inp.f_in,
+            inp.imu_rate,
+            inp.n_win,
+            float(self.misalignment[2]),
+        )
         self.al = al
-        self.sd = Strapdown(float(g.lat[gi0]), float(g.lon[gi0]), float(g.h[gi0]), al.v,
-                            attitude.quat_from_euler(al.roll, al.pitch, al.azimuth),
-                            dtype=self.dtype)
+        self.sd = Strapdown(
+            float(g.lat[gi0]),
+            float(g.lon[gi0]),
+            float(g.h[gi0]),
+            al.v,
+            attitude.quat_from_euler(al.roll, al.pitch, al.azimuth),
+            dtype=self.dtype,
+        )
         self.fx = self.sd._f
         self.bg = [self.fx(x) for x in al.gyro_bias]
         self.ba = [self.fx(x) for x in al.accel_bias]
         self.P = self._initial_covariance(ds, al).astype(self.dtype)
-        self.qc = kalman.noise_density(self.prof.gyro_arw, self.prof.accel_vrw,
-                                       self.prof.gyro_gm_sd, self.prof.gyro_gm_tau,
-                                       self.prof.accel_gm_sd, self.prof.accel_gm_tau)
+        self.qc = kalman.noise_density(
+            self.prof.gyro_arw,
+            self.prof.accel_vrw,
+            self.prof.gyro_gm_sd,
+            self.prof.gyro_gm_tau,
+            self.prof.accel_gm_sd,
+            self.prof.accel_gm_tau,
+        )
         self.F = np.zeros((kalman.N_STATES, kalman.N_STATES))
         self.gate = IntegrityGate(cfg, inverse, self.dtype)
         self.lever = np.array(m.lever_gnss, dtype=float)
@@ -325,7 +389,7 @@ class Navigator:
         self.aligned = al.aligned
         self.heading_aligned_at: float | None = self.t if al.aligned else None
         used = inp.used.copy()
-        used[:gi0 + 1] = False
+        used[: gi0 + 1] = False
         self.idx_used = np.nonzero(used)[0].tolist()
         self.t_used = g.t[self.idx_used].tolist()
         self.gptr = 0
@@ -356,13 +420,12 @@ class Navigator:
         att = np.array(cfg.init_att_sd, dtype=float)
         if not al.aligned:
             att[2] = math.pi
-        P[kalman.ATT, kalman.ATT] = np.diag(att ** 2)
-        gyro_var = prof.gyro_bias ** 2 + prof.gyro_gm_sd ** 2
-        if al.static:       # the standstill means measured the gyro biases to their noise
-            gyro_var = prof.gyro_gm_sd ** 2 + (0.02 * DEG) ** 2
+        P[kalman.ATT, kalman.ATT] = np.diag(att**2)
+        gyro_var = prof.gyro_bias**2 + prof.gyro_gm_sd**2
+        if al.static:  # the standstill means measured the gyro biases to their noise
+            gyro_var = prof.gyro_gm_sd**2 + (0.02 * DEG) ** 2
         P[kalman.GYRO, kalman.GYRO] = np.eye(3) * gyro_var
-        P[kalman.ACCEL, kalman.ACCEL] = np.eye(3) * (prof.accel_bias ** 2
-                                                     + prof.accel_gm_sd ** 2)
+        P[kalman.ACCEL, kalman.ACCEL] = np.eye(3) * (prof.accel_bias**2 + prof.accel_gm_sd**2)
         if self.n > kalman.N_STATES:
             P[models.MOUNT, models.MOUNT] = np.diag(np.asarray(ds.mounting_sd) ** 2)
         return P
@@ -395,8 +458,9 @@ class Navigator:
         sd, prof = self.sd, self.prof
         fl = (self.fe_acc / dt, self.fn_acc / dt, self.fu_acc / dt)
         c_bl = sd.dcm()
-        kalman.system_matrix(sd.lat, sd.height, sd.v, c_bl, fl, prof.gyro_gm_tau,
-                             prof.accel_gm_tau, out=self.F)
+        kalman.system_matrix(
+            sd.lat, sd.height, sd.v, c_bl, fl, prof.gyro_gm_tau, prof.accel_gm_tau, out=self.F
+        )
         n = self.n
         phi15 = kalman.transition(self.F, dt)
         qc = np.diag(self.qc)
@@ -414,14 +478,15 @@ class Navigator:
             phi[:15, :15] = phi15
             q = np.zeros((n, n))
             q[:15, :15] = qc
-            q[15:, 15:] = np.eye(n - 15) * self.cfg.mounting_noise ** 2
+            q[15:, 15:] = np.eye(n - 15) * self.cfg.mounting_noise**2
             qc = q
         else:
             phi = phi15
         phi = phi.astype(self.dtype)
         if self.smooth_log is not None:
-            self.smooth_log.append([self.t, phi.astype(float), self.P.astype(float), None,
-                                    np.zeros(n)])
+            self.smooth_log.append(
+                [self.t, phi.astype(float), self.P.astype(float), None, np.zeros(n)]
+            )
         self.P = kalman.predict(self.P, phi, kalman.discrete_noise(phi, qc, dt))
         if self.smooth_log is not None:
             self.smooth_log[-1][3] = self.P.astype(float)
@@ -443,9 +508,14 @@ class Navigator:
 
     def update(self, meas: models.Measurement, s_inv: np.ndarray | None = None) -> None:
         dt = self.dtype
-        dx, self.P = kalman.update(self.P, np.asarray(meas.y, dtype=dt),
-                                   np.asarray(meas.H, dtype=dt), np.asarray(meas.R, dtype=dt),
-                                   lambda s: self.inverse(s, dtype=dt), s_inv)
+        dx, self.P = kalman.update(
+            self.P,
+            np.asarray(meas.y, dtype=dt),
+            np.asarray(meas.H, dtype=dt),
+            np.asarray(meas.R, dtype=dt),
+            lambda s: self.inverse(s, dtype=dt),
+            s_inv,
+        )
         self.feedback(dx)
 
     def gated_update(self, meas: models.Measurement) -> None:
@@ -463,7 +533,7 @@ class Navigator:
             return
         for b, yb in dec.resets:
             P = self.P.astype(float)
-            P[b.states, b.states] += np.diag(yb ** 2)
+            P[b.states, b.states] += np.diag(yb**2)
             self.P = P.astype(dt)
         k = dec.keep
         if k.any():
@@ -474,28 +544,46 @@ class Navigator:
     def _gnss(self, i: int, w_b: np.ndarray, dv_window: np.ndarray) -> None:
         g, inp = self.inp.ds.gnss, self.inp
         gain = float(inp.gain[i])
-        meas = models.gnss(self.sd, self.n, self.lever, float(g.lat[i]), float(g.lon[i]),
-                           float(g.h[i]), g.v[i], inp.sd_pos[i] * gain, inp.sd_vel[i] * gain,
-                           w_b, dv_window)
+        meas = models.gnss(
+            self.sd,
+            self.n,
+            self.lever,
+            float(g.lat[i]),
+            float(g.lon[i]),
+            float(g.h[i]),
+            g.v[i],
+            inp.sd_pos[i] * gain,
+            inp.sd_vel[i] * gain,
+            w_b,
+            dv_window,
+        )
         self.gated_update(meas)
         self.stats["gnss_used"] += 1
         self.sd.rebase()
 
     def _zupt(self, k: int) -> None:
         inp = self.inp
-        meas = models.zupt(self.sd, self.n, np.array([float(b) for b in self.bg]),
-                           inp.w_mean[k], inp.w_sd[k], inp.n_win, self.cfg.zupt_sd)
+        meas = models.zupt(
+            self.sd,
+            self.n,
+            np.array([float(b) for b in self.bg]),
+            inp.w_mean[k],
+            inp.w_sd[k],
+            inp.n_win,
+            self.cfg.zupt_sd,
+        )
         self.update(meas)
         self.stats["zupt_updates"] += 1
 
     def _nhc(self, w_b: np.ndarray) -> None:
-        meas = models.nhc(self.sd, self.n, w_b, self.misalignment, self.nhc_axes,
-                          self.nhc_levers, self.r_nhc)
+        meas = models.nhc(
+            self.sd, self.n, w_b, self.misalignment, self.nhc_axes, self.nhc_levers, self.r_nhc
+        )
         dt = self.dtype
         S = kalman.innovation_covariance(self.P, meas.H.astype(dt), meas.R.astype(dt))
         s_inv = self.inverse(S, dtype=dt)
         if self.gate.outlier(kalman.mahalanobis2(meas.y.astype(dt), s_inv), len(meas.y)):
-            self.stats["nhc_rejected"] += 1      # skidding, or the filter is lost
+            self.stats["nhc_rejected"] += 1  # skidding, or the filter is lost
             return
         self.update(meas, s_inv)
         self.stats["nhc_updates"] += 1
@@ -572,27 +660,34 @@ class Navigator:
                     self.withheld += 1
                     continue
                 if tg > self.t_prev:
-                    self._step(wr[0] - bg[0], wr[1] - bg[1], wr[2] - bg[2], fr[0] - ba[0],
-                               fr[1] - ba[1], fr[2] - ba[2], tg - self.t_prev, tg)
+                    self._step(
+                        wr[0] - bg[0],
+                        wr[1] - bg[1],
+                        wr[2] - bg[2],
+                        fr[0] - ba[0],
+                        fr[1] - ba[1],
+                        fr[2] - ba[2],
+                        tg - self.t_prev,
+                        tg,
+                    )
                     self.t_prev = tg
                 self.t = tg
                 self.propagate()
                 self.t_next_cov = tg + cfg.cov_period
                 vi = g.v[i]
-                speed_g = math.hypot(vi[0], vi[1]) if np.all(np.isfinite(vi[:2])) \
-                    else math.nan
+                speed_g = math.hypot(vi[0], vi[1]) if np.all(np.isfinite(vi[:2])) else math.nan
                 if not self.aligned and speed_g >= cfg.align_speed:
                     self._align_heading(vi, float(np.max(inp.sd_vel[i][:2])))
                     self.aligned, self.heading_aligned_at = True, tg
-                w_b = np.array([float(wr[0] - bg[0]), float(wr[1] - bg[1]),
-                                float(wr[2] - bg[2])])
+                w_b = np.array([float(wr[0] - bg[0]), float(wr[1] - bg[1]), float(wr[2] - bg[2])])
                 self._gnss(i, w_b, self._window_increment(tg))
                 self.last_gnss_t = tg
                 if math.isfinite(speed_g):
                     self.last_gnss_speed = speed_g
             wx, wy, wz = wr[0] - bg[0], wr[1] - bg[1], wr[2] - bg[2]
-            self._step(wx, wy, wz, fr[0] - ba[0], fr[1] - ba[1], fr[2] - ba[2],
-                       tk - self.t_prev, tk)
+            self._step(
+                wx, wy, wz, fr[0] - ba[0], fr[1] - ba[1], fr[2] - ba[2], tk - self.t_prev, tk
+            )
             self.t_prev = self.t = tk
             if self.use_vib:
                 self.vib_w, self.vib_f = inp.w_sd[k], inp.f_sd[k]
@@ -604,9 +699,21 @@ class Navigator:
             if tk >= self.t_next_hist:
                 self._record_history(tk)
             sd = self.sd
-            self.rows.append((tk, sd.lat, sd.lon, sd.height, float(sd.ve), float(sd.vn),
-                              float(sd.vu), float(sd.q0), float(sd.q1), float(sd.q2),
-                              float(sd.q3)))
+            self.rows.append(
+                (
+                    tk,
+                    sd.lat,
+                    sd.lon,
+                    sd.height,
+                    float(sd.ve),
+                    float(sd.vn),
+                    float(sd.vu),
+                    float(sd.q0),
+                    float(sd.q1),
+                    float(sd.q2),
+                    float(sd.q3),
+                )
+            )
             self._progress(k - self.k0)
             k += 1
         self.k = k
@@ -617,9 +724,15 @@ class Navigator:
         speed = math.hypot(float(sd.ve), float(sd.vn))
         # standstill: IMU quiet, corrected gyro mean near zero, and the vehicle not seen
         # moving (recent GNSS speed, else the INS speed)
-        still = inp.quiet_l[k] and math.hypot(self.fh_e, self.fh_n) < cfg.static_force and \
-            bool(np.all(np.abs(inp.w_mean[k] - np.array([float(b) for b in self.bg]))
-                        < cfg.static_gyro))
+        still = (
+            inp.quiet_l[k]
+            and math.hypot(self.fh_e, self.fh_n) < cfg.static_force
+            and bool(
+                np.all(
+                    np.abs(inp.w_mean[k] - np.array([float(b) for b in self.bg])) < cfg.static_gyro
+                )
+            )
+        )
         if still:
             if tk - self.last_gnss_t <= 1.5:
                 still = self.last_gnss_speed < cfg.zupt_max_speed
@@ -639,9 +752,16 @@ class Navigator:
 
     def _record_history(self, tk: float) -> None:
         P = self.P.astype(float)
-        self.hist.append((tk, [float(b) for b in self.bg], [float(b) for b in self.ba],
-                          np.sqrt(np.diag(P)), P[:6, :6].copy(),
-                          np.degrees(self.misalignment[1:]).copy()))
+        self.hist.append(
+            (
+                tk,
+                [float(b) for b in self.bg],
+                [float(b) for b in self.ba],
+                np.sqrt(np.diag(P)),
+                P[:6, :6].copy(),
+                np.degrees(self.misalignment[1:]).copy(),
+            )
+        )
         self.t_next_hist = tk + self.cfg.history_period
 
     # -- result ---------------------------------------------------------------------------
@@ -663,45 +783,73 @@ class Navigator:
         for k, v in self.gate.counts.items():
             stats[f"gnss_{k}"] = stats.get(f"gnss_{k}", 0) + v
         withheld = in_windows(g.t, self.windows)
-        stats.update({"gnss_epochs": int(len(g)), "gnss_withheld": int(withheld.sum()),
-                      "static_alignment": bool(self.al.static),
-                      "heading_aligned_at": self.heading_aligned_at,
-                      "wall_time_s": wall, "duration_s": duration,
-                      "realtime_factor": duration / wall if wall > 0 else math.inf,
-                      "imu_rate_hz": inp.imu_rate, "precision": self.cfg.precision,
-                      "constraints": self.cfg.constraints, "profile": self.prof.name,
-                      "states": self.n,
-                      "mounting_estimated": self.n > kalman.N_STATES,
-                      "misalignment_deg": [float(x) for x in np.degrees(self.misalignment)],
-                      "denoise": self.cfg.denoise is not None, "gate_log": self.gate.log,
-                      "nis_log": self.nis_log})
+        stats.update(
+            {
+                "gnss_epochs": int(len(g)),
+                "gnss_withheld": int(withheld.sum()),
+                "static_alignment": bool(self.al.static),
+                "heading_aligned_at": self.heading_aligned_at,
+                "wall_time_s": wall,
+                "duration_s": duration,
+                "realtime_factor": duration / wall if wall > 0 else math.inf,
+                "imu_rate_hz": inp.imu_rate,
+                "precision": self.cfg.precision,
+                "constraints": self.cfg.constraints,
+                "profile": self.prof.name,
+                "states": self.n,
+                "mounting_estimated": self.n > kalman.N_STATES,
+                "misalignment_deg": [float(x) for x in np.degrees(self.misalignment)],
+                "denoise": self.cfg.denoise is not None,
+                "gate_log": self.gate.log,
+                "nis_log": self.nis_log,
+            }
+        )
         used_all = inp.used & ~withheld
-        used_all[:self.gi0] = False
+        used_all[: self.gi0] = False
         used_all[self.gi0] = True
         hist = self.hist
         return NavResult(
-            t=sol[:, 0], lat=sol[:, 1], lon=sol[:, 2], h=sol[:, 3], v=sol[:, 4:7], rpy=rpy,
+            t=sol[:, 0],
+            lat=sol[:, 1],
+            lon=sol[:, 2],
+            h=sol[:, 3],
+            v=sol[:, 4:7],
+            rpy=rpy,
             ant_lat=sol[:, 1] + arm[:, 1] / (m + sol[:, 3]),
             ant_lon=sol[:, 2] + arm[:, 0] / ((n + sol[:, 3]) * np.cos(sol[:, 1])),
-            ant_h=sol[:, 3] + arm[:, 2], in_outage=in_windows(sol[:, 0], self.windows),
+            ant_h=sol[:, 3] + arm[:, 2],
+            in_outage=in_windows(sol[:, 0], self.windows),
             bias_t=np.array([x[0] for x in hist]),
             gyro_bias=np.array([x[1] for x in hist]).reshape(-1, 3),
             accel_bias=np.array([x[2] for x in hist]).reshape(-1, 3),
             state_sd=np.array([x[3] for x in hist]).reshape(len(hist), -1),
             cov_pv=np.array([x[4] for x in hist]).reshape(-1, 6, 6),
             mounting_deg=np.array([x[5] for x in hist]).reshape(-1, 2),
-            stats=stats, outages=list(self.windows), gnss_used=used_all,
-            imu_w=inp.w_in, imu_f=inp.f_in, smooth_log=self.smooth_log)
+            stats=stats,
+            outages=list(self.windows),
+            gnss_used=used_all,
+            imu_w=inp.w_in,
+            imu_f=inp.f_in,
+            smooth_log=self.smooth_log,
+        )
 
 
-def run(ds: Dataset, cfg: NavConfig | None = None, outages=(), gnss_rate: float | None = None,
-        progress: bool = False, *, inverse: InverseFn = gauss_jordan_inv,
-        denoiser: DenoiseFn = denoise_imu) -> NavResult:
+def run(
+    ds: Dataset,
+    cfg: NavConfig | None = None,
+    outages=(),
+    gnss_rate: float | None = None,
+    progress: bool = False,
+    *,
+    inverse: InverseFn = gauss_jordan_inv,
+    denoiser: DenoiseFn = denoise_imu,
+) -> NavResult:
     """Navigate through `ds`. `outages`: [(start, length)] seconds after the first GNSS
     epoch; `gnss_rate`: thin the GNSS to this rate (Hz). Returns the solution at every
     IMU sample and the run statistics (and, with cfg.smooth, the RTS smoother's)."""
-    nav = Navigator(ds, cfg, outages, gnss_rate, inverse=inverse, denoiser=denoiser,
-                    progress=progress)
+    nav = Navigator(
+        ds, cfg, outages, gnss_rate, inverse=inverse, denoiser=denoiser, progress=progress
+    )
     res = nav.run_until().result()
     if nav.cfg.smooth:
         from ncu.nav.smoother import smooth

@@ -33,25 +33,47 @@ def turns_drive(duration_aided: float = 120.0) -> list[simulate.Segment]:
     (`duration_aided` s, at least 100), then a bend and a straight (20 s, the outage),
     and 15 s more."""
     s = simulate.Segment
-    base = [s(10.0), s(10.0, turn_rate=9 * DEG), s(12.0, accel=0.5),
-            s(10.0, turn_rate=-9 * DEG), s(14.0, grade=3 * DEG),
-            s(10.0, turn_rate=9 * DEG, grade=0.0), s(12.0, accel=-0.5),
-            s(10.0, turn_rate=-9 * DEG)]
+    base = [
+        s(10.0),
+        s(10.0, turn_rate=9 * DEG),
+        s(12.0, accel=0.5),
+        s(10.0, turn_rate=-9 * DEG),
+        s(14.0, grade=3 * DEG),
+        s(10.0, turn_rate=9 * DEG, grade=0.0),
+        s(12.0, accel=-0.5),
+        s(10.0, turn_rate=-9 * DEG),
+    ]
     rest = duration_aided - sum(x.duration for x in base)
     if rest < 2.0:
         raise ValueError("duration_aided: at least 100 s")
     return base + [s(rest), s(8.0, turn_rate=5 * DEG), s(12.0), s(15.0)]
 
 
-def simulated(seed: int, *, rate: float = 50.0, profile: ImuProfile = MEMS,
-              misalignment: tuple[float, float, float] = (0.0, 2 * DEG, 3 * DEG),
-              gnss: simulate.GnssNoise | None = None, aided: float = 120.0) -> Dataset:
+def simulated(
+    seed: int,
+    *,
+    rate: float = 50.0,
+    profile: ImuProfile = MEMS,
+    misalignment: tuple[float, float, float] = (0.0, 2 * DEG, 3 * DEG),
+    gnss: simulate.GnssNoise | None = None,
+    aided: float = 120.0,
+) -> Dataset:
     oversample = 4 if rate >= 50 else 8
-    return simulate.simulate(turns_drive(aided), name=f"sim-{seed}", lat0=math.radians(44.23),
-                             lon0=math.radians(-76.49), h0=90.0, speed0=10.0, azimuth0=0.3,
-                             imu_rate=rate, profile=profile,
-                             gnss=gnss or simulate.GnssNoise(), seed=seed,
-                             oversample=oversample, misalignment=misalignment)
+    return simulate.simulate(
+        turns_drive(aided),
+        name=f"sim-{seed}",
+        lat0=math.radians(44.23),
+        lon0=math.radians(-76.49),
+        h0=90.0,
+        speed0=10.0,
+        azimuth0=0.3,
+        imu_rate=rate,
+        profile=profile,
+        gnss=gnss or simulate.GnssNoise(),
+        seed=seed,
+        oversample=oversample,
+        misalignment=misalignment,
+    )
 
 
 @dataclass(frozen=True)
@@ -62,8 +84,7 @@ class MountingCheck:
     outage_max_error_m: float
 
 
-def mounting_check(seed: int, aided: float = 120.0, outage: float = 20.0,
-                   **kw) -> MountingCheck:
+def mounting_check(seed: int, aided: float = 120.0, outage: float = 20.0, **kw) -> MountingCheck:
     ds = simulated(seed, aided=aided, **kw)
     truth = np.array(ds.notes["misalignment_deg"])
     res = run(ds, NavConfig(), [(aided, outage)], gnss_rate=1.0)
@@ -72,8 +93,9 @@ def mounting_check(seed: int, aided: float = 120.0, outage: float = 20.0,
     est = res.mounting_deg[i]
     t, dn, de, _ = horizontal_errors(res, ds)
     m = (t >= t0 + aided) & (t < t0 + aided + outage)
-    return MountingCheck(seed, float(est[0] - truth[1]), float(est[1] - truth[2]),
-                         float(np.hypot(dn, de)[m].max()))
+    return MountingCheck(
+        seed, float(est[0] - truth[1]), float(est[1] - truth[2]), float(np.hypot(dn, de)[m].max())
+    )
 
 
 @dataclass(frozen=True)
@@ -93,14 +115,15 @@ def noise_check(rate: float, profile: str, seed: int = 7, sd: float = 1.5) -> No
     m horizontally, 2 sd vertically, 0.1 m/s velocity, all stated in the data), a 20 s
     outage after 120 s."""
     gn = simulate.GnssNoise(sd_horizontal=sd, sd_vertical=2 * sd, sd_velocity=0.1, rate=1.0)
-    ds = simulated(seed, rate=rate, profile=PROFILES[profile], misalignment=(0.0, 0.0, 0.0),
-                   gnss=gn)
+    ds = simulated(
+        seed, rate=rate, profile=PROFILES[profile], misalignment=(0.0, 0.0, 0.0), gnss=gn
+    )
     res = run(ds, NavConfig(), [(120.0, 20.0)])
     t, dn, de, _ = horizontal_errors(res, ds)
     t0 = float(ds.gnss.t[0])
     settle = t > t0 + 30.0
     outside = ~in_windows(t, res.outages) & settle
-    rms = float(np.sqrt(np.mean((dn ** 2 + de ** 2)[outside])))
+    rms = float(np.sqrt(np.mean((dn**2 + de**2)[outside])))
     # raw GNSS horizontal error at the epochs the filter used (against the truth)
     g, tr = ds.gnss, ds.truth
     assert tr is not None
@@ -110,8 +133,20 @@ def noise_check(rate: float, profile: str, seed: int = 7, sd: float = 1.5) -> No
     used = res.gnss_used & (g.t > t0 + 30.0)
     raw = float(np.sqrt(np.mean(eg[used] ** 2)))
     st = res.stats
-    gated = (st["gnss_rejected_pos"] + st["gnss_rejected_vel"]
-             + st["gnss_deweighted_pos"] + st["gnss_deweighted_vel"])
+    gated = (
+        st["gnss_rejected_pos"]
+        + st["gnss_rejected_vel"]
+        + st["gnss_deweighted_pos"]
+        + st["gnss_deweighted_vel"]
+    )
     ne = nees(res, ds)
-    return NoiseCheck(rate, profile, rms, raw, rms / raw, gated / max(st["gnss_used"], 1),
-                      ne["position"]["mean"], ne["velocity"]["mean"])
+    return NoiseCheck(
+        rate,
+        profile,
+        rms,
+        raw,
+        rms / raw,
+        gated / max(st["gnss_used"], 1),
+        ne["position"]["mean"],
+        ne["velocity"]["mean"],
+    )

@@ -32,9 +32,9 @@ def smooth(res: NavResult) -> Smoothed:
     nj = len(log)
     n = len(log[0][4])
     t = np.array([e[0] for e in log])
-    post = np.zeros((nj, n))        # δ_j
-    prior = np.zeros((nj, n))       # δ⁻_j
-    ps = np.zeros((nj, n))          # diag P^s_j
+    post = np.zeros((nj, n))  # δ_j
+    prior = np.zeros((nj, n))  # δ⁻_j
+    ps = np.zeros((nj, n))  # diag P^s_j
     d = np.zeros(n)
     p_s = log[-1][3]
     post[-1], prior[-1], ps[-1] = d, log[-1][4], np.diag(p_s)
@@ -51,7 +51,7 @@ def smooth(res: NavResult) -> Smoothed:
     # interpolate: at a row time in (t_{j-1}, t_j] between post[j-1] and prior[j]; at
     # exactly t_j (the row after the update) post[j]
     tr = res.t
-    js = np.searchsorted(t, tr, side="left")           # t[j-1] < tr <= t[j]
+    js = np.searchsorted(t, tr, side="left")  # t[j-1] < tr <= t[j]
     at = (js < nj) & (t[np.minimum(js, nj - 1)] == tr)
     jj = np.clip(js, 1, nj - 1)
     w = np.clip((tr - t[jj - 1]) / np.maximum(t[jj] - t[jj - 1], 1e-12), 0.0, 1.0)
@@ -64,7 +64,14 @@ def smooth(res: NavResult) -> Smoothed:
     dlat = e[:, 0] / (m + res.h)
     dlon = e[:, 1] / ((nn + res.h) * np.cos(res.lat))
     sd = np.sqrt(np.maximum(var, 0.0))
-    return Smoothed(lat=res.lat - dlat, lon=res.lon - dlon, h=res.h - e[:, 2],
-                    v=res.v - e[:, 3:6], ant_lat=res.ant_lat - dlat,
-                    ant_lon=res.ant_lon - dlon, ant_h=res.ant_h - e[:, 2],
-                    sd_pos=sd[:, 0:3], sd_vel=sd[:, 3:6])
+    return Smoothed(
+        lat=res.lat - dlat,
+        lon=res.lon - dlon,
+        h=res.h - e[:, 2],
+        v=res.v - e[:, 3:6],
+        ant_lat=res.ant_lat - dlat,
+        ant_lon=res.ant_lon - dlon,
+        ant_h=res.ant_h - e[:, 2],
+        sd_pos=sd[:, 0:3],
+        sd_vel=sd[:, 3:6],
+    )
