@@ -466,12 +466,13 @@ def load(
     if "axes" not in icfg:
         defaults.append("imu.axes: x right, y forward, z up (as the file)")
     lv = mcfg.get("lever_nhc_vertical")
+    r, p, a = _triple(cfgpath, mcfg, "misalignment_deg", (0, 0, 0))
     mounting = Mounting(
         lever_gnss=_triple(cfgpath, mcfg, "lever_gnss", (0, 0, 0)),
         lever_nhc=_triple(cfgpath, mcfg, "lever_nhc", (0, 0, 0)),
         lever_nhc_vertical=None if lv is None else _triple(cfgpath, mcfg, "lever_nhc_vertical", lv),
-        misalignment=tuple(x * DEG for x in _triple(cfgpath, mcfg, "misalignment_deg", (0, 0, 0))),
-    )  # type: ignore[arg-type]
+        misalignment=(r * DEG, p * DEG, a * DEG),
+    )
     msd = [float(x) for x in mcfg.get("misalignment_sd_deg", DEFAULT_MISALIGNMENT_SD_DEG)]
     if len(msd) != 2:
         raise DataError(cfgpath, "mounting.misalignment_sd_deg needs 2 numbers (pitch, azimuth)")

@@ -1,8 +1,9 @@
 """`ncu nav`: a navigation run on a built-in scenario or a data folder (DESIGN.md §5);
 `ncu eval`: the evaluation protocol (parameters from the first part of the data only,
 outage series and a Monte-Carlo over outage starts in the rest, causal and smoothed,
-NEES); `ncu allan`: an IMU error profile from the data's standstills; `ncu nav-check`:
-the installation checks of a data folder on the data before a time limit.
+NEES); `ncu allan`: an IMU error profile from the data's standstills; `ncu sim-check`:
+the goals on simulated drives; `ncu nav-check`: the installation checks of a data folder
+on the data before a time limit.
 
     ncu nav (--scenario NAME | --data DIR) [--outage T0:LEN]... [--outage-series LEN]
             [--gnss-rate HZ] [--precision float32|float64] [--denoise] [--smooth]
@@ -223,6 +224,37 @@ def _allan(args: argparse.Namespace) -> int:
     if args.out:
         print(f"wrote {args.out}")
     return 0
+
+
+def _sim_check(args: argparse.Namespace) -> int:
+    from ncu.nav import simcheck
+
+    ok = True
+    print("online mounting (MEMS, 2 deg pitch, 3 deg azimuth, 120 s aided, 20 s outage):")
+    worst_angle = worst_err = 0.0
+    for seed in range(args.seeds):
+        c = simcheck.mounting_check(seed)
+        worst_angle = max(worst_angle, abs(c.pitch_error_deg), abs(c.azimuth_error_deg))
+        worst_err = max(worst_err, c.outage_max_error_m)
+        print(
+            f"  seed {seed:>2}: pitch error {c.pitch_error_deg:+.3f} deg, azimuth error "
+            f"{c.azimuth_error_deg:+.3f} deg, outage max {c.outage_max_error_m:.2f} m"
+        )
+    ok &= worst_angle < 0.3 and worst_err <= 3.0
+    print(f"  worst: {worst_angle:.3f} deg (goal < 0.3), {worst_err:.2f} m (goal <= 3)")
+    print("white 1.5 m GNSS noise:")
+    for rate in (10.0, 75.0, 100.0):
+        for prof in ("tactical", "mems"):
+            n = simcheck.noise_check(rate, prof)
+            ok &= n.ratio <= 0.6 and n.gated_fraction <= 0.01
+            print(
+                f"  {rate:>5.0f} Hz {prof:>8}: rms outside {n.rms_outside_m:.3f} m = "
+                f"{100 * n.ratio:.0f} % of the raw {n.raw_gnss_rms_m:.3f} m (goal <= 60 %), "
+                f"gated {100 * n.gated_fraction:.1f} % (goal <= 1 %), NEES pos "
+                f"{n.nees_position:.2f} vel {n.nees_velocity:.2f}"
+            )
+    print("all goals met" if ok else "GOALS NOT MET")
+    return 0 if ok else 1
 
 
 def _check(args: argparse.Namespace) -> int:
