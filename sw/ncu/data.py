@@ -1,5 +1,5 @@
 """Navigation data sets: a folder of files described by its `nav.toml`, or the generic
-CSV format of DESIGN.md §5 (imu.csv, gnss.csv, optional truth.csv) with or without one.
+CSV format of docs/design.md §5 (imu.csv, gnss.csv, optional truth.csv) with or without one.
 
 In memory every data set is a `Dataset` (ncu.records): IMU samples in the body frame
 (x right, y forward, z up; rad/s, m/s^2), GNSS epochs (geodetic antenna position in rad

@@ -1,4 +1,4 @@
-"""File formats of navigation data beyond the generic CSV (DESIGN.md §5): GNSS input
+"""File formats of navigation data beyond the generic CSV (docs/design.md §5): GNSS input
 from RTKLIB solution files (`.pos`, llh with or without velocities) and from NMEA 0183
 (GGA positions with RMC or VTG velocities, GST standard deviations when present),
 RTKLIB time-tag files (IMU tick -> GPST), and track output as KML and GPX.

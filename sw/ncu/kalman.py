@@ -1,6 +1,6 @@
 """15-state closed-loop error-state Kalman filter (thesis §2.5, eqs. 2.29–2.45).
 
-State (DESIGN.md §5, eq. 2.29/2.36), errors = computed minus true:
+State (docs/design.md §5, eq. 2.29/2.36), errors = computed minus true:
 
     x = [dphi dlambda dh | dvE dvN dvU | dtheta dphi dpsi | dwx dwy dwz | dfx dfy dfz]
 

@@ -1,4 +1,4 @@
-"""`ncu nav`: a navigation run on a built-in scenario or a data folder (DESIGN.md §5);
+"""`ncu nav`: a navigation run on a built-in scenario or a data folder (docs/design.md §5);
 `ncu eval`: the evaluation protocol (parameters from the first part of the data only,
 outage series and a Monte-Carlo over outage starts in the rest, causal and smoothed,
 NEES); `ncu allan`: an IMU error profile from the data's standstills; `ncu sim-check`:
@@ -353,7 +353,7 @@ def register(sub) -> None:
         "nav",
         help="GNSS/INS navigation run: solution, figures, summary",
         description="GNSS/INS navigation with the closed-loop Kalman filter "
-        "(DESIGN.md §5). Outage times are seconds after the first GNSS "
+        "(docs/design.md §5). Outage times are seconds after the first GNSS "
         "epoch.",
     )
     _add_source(p)

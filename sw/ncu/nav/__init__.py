@@ -1,4 +1,4 @@
-"""GNSS/INS navigation (DESIGN.md §5): the `Navigator` (ncu.nav.navigator), its
+"""GNSS/INS navigation (docs/design.md §5): the `Navigator` (ncu.nav.navigator), its
 measurement models (ncu.nav.models), the integrity gate (ncu.nav.gate), the RTS
 smoother (ncu.nav.smoother), and errors, summaries and the evaluation protocol
 (ncu.nav.evaluate)."""

@@ -11,7 +11,7 @@ import numpy as np
 from ncu.imu import DEG, ImuProfile
 from ncu.records import Q_DGPS, Q_FIX, Q_FLOAT, Q_SINGLE
 
-# thesis' per-channel de-noising levels (DESIGN.md §4.2): wx, wy, wz, fx, fy, fz
+# thesis' per-channel de-noising levels (docs/design.md §4.2): wx, wy, wz, fx, fy, fz
 THESIS_LEVELS = {"wx": 3, "wy": 3, "wz": 5, "fx": 5, "fy": 5, "fz": 3}
 CHANNELS = ("wx", "wy", "wz", "fx", "fy", "fz")
 

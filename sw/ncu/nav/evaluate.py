@@ -1,4 +1,4 @@
-"""Errors of a navigation run against its reference, the summary (DESIGN.md §5 keys),
+"""Errors of a navigation run against its reference, the summary (docs/design.md §5 keys),
 NEES, the solution files, and the evaluation protocol (`evaluate`): parameters from
 data outside the evaluated window only, the outage series and a Monte-Carlo over
 outage start times in the window, causal filter and RTS smoother side by side."""
@@ -102,7 +102,7 @@ def _mean_max(out: list[dict]) -> float | None:
 
 
 def summarize(res: NavResult, ds: Dataset, outages) -> dict:
-    """The summary.json content (DESIGN.md §5 keys, plus details; with a smoothed
+    """The summary.json content (docs/design.md §5 keys, plus details; with a smoothed
     solution, `smoothed` holds the same error keys for it)."""
     out, rms_out, _ = outage_errors(res, ds, outages)
     _, _, _, source = horizontal_errors(res, ds)

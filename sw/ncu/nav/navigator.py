@@ -134,7 +134,7 @@ def check_outages(outages, span: float) -> None:
 
 
 def denoise_imu(w: np.ndarray, f: np.ndarray, cfg: Denoise) -> tuple[np.ndarray, np.ndarray]:
-    """Wavelet de-noising per channel in non-overlapping windows (DESIGN.md §4.2)."""
+    """Wavelet de-noising per channel in non-overlapping windows (docs/design.md §4.2)."""
     from ncu.wavelet import denoise_signal
 
     w, f = w.copy(), f.copy()
