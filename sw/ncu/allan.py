@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 
@@ -73,7 +74,7 @@ def static_segments(
     return out
 
 
-def _combine(segments, ds: Dataset, channel: str, rate: float):
+def _combine(segments: Any, ds: Dataset, channel: str, rate: float) -> Any:
     grid = np.logspace(math.log10(2.0 / rate), 3, 50)
     num = np.zeros((len(grid), 3))
     den = np.zeros(len(grid))

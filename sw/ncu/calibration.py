@@ -11,6 +11,7 @@ rate (as a one-time calibration would), never the forced outages' results.
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 
@@ -26,7 +27,7 @@ def _gnss_enu_velocity(ds: Dataset) -> tuple[np.ndarray, np.ndarray]:
     return g.t, np.gradient(enu, g.t, axis=0)
 
 
-def standstill_segments(ds: Dataset, min_length: float = 3.0, speed: float = 0.05):
+def standstill_segments(ds: Dataset, min_length: float = 3.0, speed: float = 0.05) -> Any:
     """[(t0, t1)] where the GNSS speed stays below `speed` for at least min_length s."""
     g = ds.gnss
     still = np.hypot(g.v[:, 0], g.v[:, 1]) < speed
@@ -84,7 +85,7 @@ def imu_axes(ds: Dataset) -> dict:
     return out
 
 
-def _best_lag(t_ref, ref, t_sig, sig, lags) -> tuple[float, float]:
+def _best_lag(t_ref: Any, ref: Any, t_sig: Any, sig: Any, lags: Any) -> tuple[float, float]:
     """Lag (added to t_sig) maximising the correlation of sig with ref, parabolic
     refinement; returns (lag, correlation)."""
     cl = []
@@ -158,7 +159,7 @@ def mounting(ds: Dataset, gnss_rate: float | None = None) -> dict:
     w = w - bg
     n = max(1, int(round(0.5 * res.stats["imu_rate_hz"])))
 
-    def sm(x):
+    def sm(x: Any) -> Any:
         return np.convolve(x, np.ones(n) / n, "same")
 
     vx, vy, vz = sm(vb[:, 0]), sm(vb[:, 1]), sm(vb[:, 2])
@@ -187,7 +188,7 @@ def mounting(ds: Dataset, gnss_rate: float | None = None) -> dict:
 
 
 def innovation_consistency(
-    ds: Dataset, gnss_rate: float | None = 1.0, skip: float = 40.0, **cfg_kw
+    ds: Dataset, gnss_rate: float | None = 1.0, skip: float = 40.0, **cfg_kw: Any
 ) -> dict:
     """Normalised innovation squared (NIS) of the GNSS updates of an ungated run without
     outages (its mean is the number of measurements, 6, for a consistent filter) and

@@ -138,7 +138,7 @@ def check_settings(cfg: dict, path: Path | str) -> None:
             _check_key(path, key, SCHEMA[""].get(key), val)
 
 
-def _check_key(path, name: str, typ, val) -> None:
+def _check_key(path: Any, name: str, typ: Any, val: Any) -> None:
     if typ is None:
         raise DataError(path, f"unknown key '{name}'")
     ok = isinstance(val, typ) or (
@@ -181,7 +181,7 @@ def _read_csv(
     required: tuple[str, ...],
     optional: tuple[str, ...] = (),
     names: list[str] | None = None,
-):
+) -> Any:
     """Columns of a CSV file, as float arrays: with a header line, or without one when
     `names` gives the columns in file order (a header, if present, is then skipped).
     Empty cells are NaN in `optional` columns and an error elsewhere; a NaN anywhere it
@@ -249,7 +249,7 @@ def _read_csv(
     return lines, arr
 
 
-def _chain_first(first, rows):
+def _chain_first(first: Any, rows: Any) -> Any:
     yield first
     yield from rows
 
@@ -285,7 +285,7 @@ def axes_matrix(axes: list[str], path: Path | str = CONFIG_NAME) -> np.ndarray:
     return a
 
 
-def _triple(path, cfg: dict, key: str, default) -> tuple[float, float, float]:
+def _triple(path: Any, cfg: dict, key: str, default: Any) -> tuple[float, float, float]:
     v = cfg.get(key, default)
     if v is None:
         return None  # type: ignore[return-value]
@@ -501,7 +501,7 @@ def read_generic(folder: Path | str) -> Dataset:
 # -- writing --------------------------------------------------------------------------
 
 
-def _toml_value(v) -> str:
+def _toml_value(v: Any) -> str:
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):

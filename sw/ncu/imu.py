@@ -15,6 +15,7 @@ models b0 + b_gm as one Gauss-Markov state per axis (its initial variance is b0'
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -155,7 +156,7 @@ def profile_from_dict(values: dict) -> ImuProfile:
 
 
 def to_si(
-    gyro, accel, *, gyro_unit: str = "rad/s", accel_unit: str = "m/s^2"
+    gyro: Any, accel: Any, *, gyro_unit: str = "rad/s", accel_unit: str = "m/s^2"
 ) -> tuple[np.ndarray, np.ndarray]:
     """Unit conversion before mechanization: gyro in rad/s or deg/s, accelerometer in
     m/s^2 or g (standard gravity) -> (rad/s, m/s^2)."""
@@ -164,7 +165,14 @@ def to_si(
     return np.asarray(gyro, dtype=float) * gk, np.asarray(accel, dtype=float) * ak
 
 
-def correct(gyro, accel, gyro_bias, accel_bias, gyro_scale=0.0, accel_scale=0.0):
+def correct(
+    gyro: Any,
+    accel: Any,
+    gyro_bias: Any,
+    accel_bias: Any,
+    gyro_scale: Any = 0.0,
+    accel_scale: Any = 0.0,
+) -> Any:
     """Bias and scale-factor correction (the inverse of the error model without the
     noise): true ~= (measured - b) / (1 + s)."""
     g = (np.asarray(gyro) - gyro_bias) / (1.0 + np.asarray(gyro_scale))
@@ -209,7 +217,7 @@ def add_errors(
     rate: float,
     profile: ImuProfile,
     rng: np.random.Generator,
-):
+) -> Any:
     """Corrupt ideal samples (rad/s, m/s^2 at `rate` Hz) with the profile's errors.
     Returns (w_meas, f_meas, SensorErrors)."""
     n = len(w_true)

@@ -35,6 +35,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -71,7 +72,14 @@ Inverse = Callable[[np.ndarray], np.ndarray]
 
 
 def system_matrix(
-    lat: float, h: float, v_enu, c_bl, f_enu, tau_gyro, tau_accel, out: np.ndarray | None = None
+    lat: float,
+    h: float,
+    v_enu: Any,
+    c_bl: Any,
+    f_enu: Any,
+    tau_gyro: Any,
+    tau_accel: Any,
+    out: np.ndarray | None = None,
 ) -> np.ndarray:
     """F (15x15) of the error dynamics at the current navigation state (eqs. 2.30–2.35).
 
@@ -162,7 +170,7 @@ def nhc_measurement(
     return y, H
 
 
-def _skew(v) -> np.ndarray:
+def _skew(v: Any) -> np.ndarray:
     x, y, z = (float(a) for a in v)
     return np.array([[0.0, -z, y], [z, 0.0, -x], [-y, x, 0.0]])
 
@@ -177,7 +185,12 @@ def transition(F: np.ndarray, dt: float, *, order: int = 2) -> np.ndarray:
 
 
 def noise_density(
-    gyro_arw, accel_vrw, gyro_bias_sd, gyro_tau, accel_bias_sd, accel_tau
+    gyro_arw: Any,
+    accel_vrw: Any,
+    gyro_bias_sd: Any,
+    gyro_tau: Any,
+    accel_bias_sd: Any,
+    accel_tau: Any,
 ) -> np.ndarray:
     """Diagonal of the continuous process noise spectral density Q_c (15): white
     accelerometer noise drives the velocity errors (VRW^2), white gyro noise the
@@ -191,7 +204,7 @@ def noise_density(
     return q
 
 
-def discrete_noise(phi: np.ndarray, qc, dt: float) -> np.ndarray:
+def discrete_noise(phi: np.ndarray, qc: Any, dt: float) -> np.ndarray:
     """Q_k = 1/2 (Phi Q_c Phiᵀ + Q_c) dt (trapezoid rule); qc is Q_c or its diagonal."""
     qc = np.asarray(qc)
     qc = (np.diag(qc) if qc.ndim == 1 else qc).astype(phi.dtype)

@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -72,7 +73,9 @@ class Strapdown:
         "_c_h",
     )
 
-    def __init__(self, lat: float, lon: float, h: float, v_enu, q, dtype=np.float64):
+    def __init__(
+        self, lat: float, lon: float, h: float, v_enu: Any, q: Any, dtype: Any = np.float64
+    ) -> None:
         self.dtype = np.dtype(dtype)
         self._f = float if self.dtype == np.float64 else self.dtype.type
         f = self._f
@@ -125,7 +128,7 @@ class Strapdown:
         return s
 
     # -- corrections (closed loop) ---------------------------------------------------
-    def correct(self, d_north: float, d_east: float, d_up: float, dv, eps) -> None:
+    def correct(self, d_north: float, d_east: float, d_up: float, dv: Any, eps: Any) -> None:
         """Remove estimated errors: position error [m] (north, east, up), velocity error
         dv (E, N, U) [m/s], attitude misalignment eps (E, N, U) [rad] of the computed
         frame, C_true = (I + [eps×]) C_computed (applied as an exact rotation)."""
@@ -160,7 +163,7 @@ class Strapdown:
         self.q0, self.q1, self.q2, self.q3 = f(n0 * s), f(n1 * s), f(n2 * s), f(n3 * s)
 
     # -- the mechanization -----------------------------------------------------------
-    def step(self, wx, wy, wz, fx, fy, fz, dt) -> tuple:
+    def step(self, wx: Any, wy: Any, wz: Any, fx: Any, fy: Any, fz: Any, dt: Any) -> tuple:
         """Advance by one IMU sample: corrected body rate omega_ib^b [rad/s] and
         specific force f^b [m/s^2], held over the interval dt [s]. Returns the specific
         force in ENU (fE, fN, fU) used (the Kalman filter's F matrix needs it)."""
@@ -258,7 +261,9 @@ class NavState:
     q: np.ndarray  # C_b^l quaternion
 
 
-def mechanize_3d(state: NavState, w_ib, f_ib, dt, *, dtype=np.float64) -> NavState:
+def mechanize_3d(
+    state: NavState, w_ib: Any, f_ib: Any, dt: Any, *, dtype: Any = np.float64
+) -> NavState:
     """Run the 3D mechanization over IMU samples w_ib [N,3] (rad/s) and f_ib [N,3]
     (m/s^2) with steps dt (scalar or [N]) from `state`; returns the final state."""
     w_ib, f_ib = np.atleast_2d(w_ib), np.atleast_2d(f_ib)
@@ -280,7 +285,7 @@ class NavState2D:
     azimuth: float  # clockwise from north [rad]
 
 
-def mechanize_2d(state: NavState2D, wz, fy, dt) -> NavState2D:
+def mechanize_2d(state: NavState2D, wz: Any, fy: Any, dt: Any) -> NavState2D:
     """Reduced 2D mechanization (eqs. 2.13–2.16): azimuth from the vertical gyro
     corrected for the Earth and transport rates, forward speed from the forward
     accelerometer, horizontal position from the speed and azimuth (level vehicle,

@@ -20,6 +20,7 @@ import json
 import sys
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from ncu.cli import UserError
 
@@ -66,7 +67,7 @@ def _levels(text: str) -> dict:
     return levels
 
 
-def load_dataset(args: argparse.Namespace):
+def load_dataset(args: argparse.Namespace) -> Any:
     """(Dataset, default outages) of --scenario or --data (with --config and --set)."""
     from ncu import data, simulate
 
@@ -83,7 +84,7 @@ def load_dataset(args: argparse.Namespace):
         raise UserError(str(err)) from None
 
 
-def _config(args: argparse.Namespace):
+def _config(args: argparse.Namespace) -> Any:
     from ncu import nav
 
     cfg = nav.NavConfig(
@@ -348,7 +349,7 @@ def _add_filter(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-gate", action="store_true", help="no GNSS innovation test")
 
 
-def register(sub) -> None:
+def register(sub: Any) -> None:
     p = sub.add_parser(
         "nav",
         help="GNSS/INS navigation run: solution, figures, summary",

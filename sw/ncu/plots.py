@@ -6,6 +6,7 @@ their power spectral densities (figs. 4.9–4.11)."""
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -21,7 +22,7 @@ from ncu.data import Dataset  # noqa: E402
 OUTAGE_COLOR = "#d62728"
 
 
-def _shade(ax, res: navigate.NavResult, t0: float) -> None:
+def _shade(ax: Any, res: navigate.NavResult, t0: float) -> None:
     for i, (a, b) in enumerate(res.outages):
         ax.axvspan(
             a - t0,
@@ -33,7 +34,7 @@ def _shade(ax, res: navigate.NavResult, t0: float) -> None:
         )
 
 
-def _reference_enu(ds: Dataset, lat0: float, lon0: float, h0: float):
+def _reference_enu(ds: Dataset, lat0: float, lon0: float, h0: float) -> Any:
     t, lat, lon, h, source = navigate.reference_track(ds)
     return t, earth.enu_offset(lat, lon, h, lat0, lon0, h0), source
 

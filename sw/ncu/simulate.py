@@ -17,6 +17,7 @@ mechanization integrates, computed from the exact kinematics:
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -64,7 +65,7 @@ def _smooth(x: np.ndarray, n: int) -> np.ndarray:
     return np.convolve(pad, k, mode="same")[n:-n]
 
 
-def _commands(segments: list[Segment], t: np.ndarray, grade0: float):
+def _commands(segments: list[Segment], t: np.ndarray, grade0: float) -> Any:
     accel = np.zeros_like(t)
     rate = np.zeros_like(t)
     grade = np.full_like(t, grade0)
@@ -92,7 +93,7 @@ def trajectory(
     oversample: int = 8,
     smooth_s: float = 0.5,
     grade0: float = 0.0,
-):
+) -> Any:
     """Integrate the truth on the fine grid; returns (fine-grid Trajectory, and the
     kinematic arrays needed by `ideal_imu`: azimuth rate, pitch rate, dv/dt)."""
     dur = sum(s.duration for s in segments)
@@ -132,7 +133,7 @@ def trajectory(
     return Trajectory(t, lat, lon, h, v, rpy), (turn, pitch_rate, dv)
 
 
-def ideal_imu(traj: Trajectory, kin, oversample: int):
+def ideal_imu(traj: Trajectory, kin: Any, oversample: int) -> Any:
     """Error-free IMU samples (mean over each sample interval) at the coarse rate."""
     turn, pitch_rate, dv = kin
     pitch, az = traj.rpy[:, 1], traj.rpy[:, 2]
@@ -153,7 +154,7 @@ def ideal_imu(traj: Trajectory, kin, oversample: int):
     f_b = np.einsum("kij,kj->ki", c_lb, f_l)
 
     # mean over (t_{k-1}, t_k]: trapezoid of the fine samples in each interval
-    def mean(x):
+    def mean(x: Any) -> Any:
         seg = x[1:].reshape(-1, oversample, 3)
         prev = np.concatenate([x[:-1:oversample][: len(seg), None], seg[:, :-1]], axis=1)
         return (0.5 * (seg + prev)).mean(axis=1)
@@ -175,8 +176,8 @@ def simulate(
     gnss: GnssNoise,
     seed: int,
     oversample: int = 8,
-    lever_gnss=(0.0, 0.0, 0.0),
-    misalignment=(0.0, 0.0, 0.0),
+    lever_gnss: Any = (0.0, 0.0, 0.0),
+    misalignment: Any = (0.0, 0.0, 0.0),
     mounting_known: bool = False,
 ) -> Dataset:
     """A complete simulated data set (IMU with errors, noisy GNSS, truth at the IMU

@@ -8,6 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from scipy.stats import chi2
@@ -34,7 +35,7 @@ def reference_track(ds: Dataset) -> tuple[np.ndarray, np.ndarray, np.ndarray, np
     return g.t[m], g.lat[m], g.lon[m], g.h[m], ("gnss_fixed" if fixed else "gnss")
 
 
-def _solution_arrays(res: NavResult, smoothed: bool):
+def _solution_arrays(res: NavResult, smoothed: bool) -> Any:
     s: NavResult | Smoothed = res.smoothed if smoothed and res.smoothed is not None else res
     return s.lat, s.lon, s.h, s.ant_lat, s.ant_lon, s.ant_h, s.v
 
@@ -59,7 +60,7 @@ def horizontal_errors(
 
 
 def outage_errors(
-    res: NavResult, ds: Dataset, outages, smoothed: bool = False
+    res: NavResult, ds: Dataset, outages: Any, smoothed: bool = False
 ) -> tuple[list[dict], float | None, np.ndarray]:
     """Per outage: max, rms, final horizontal error; the rms outside the outages; and
     the horizontal error at every reference epoch."""
@@ -101,7 +102,7 @@ def _mean_max(out: list[dict]) -> float | None:
     return float(np.mean(maxes)) if maxes else None
 
 
-def summarize(res: NavResult, ds: Dataset, outages) -> dict:
+def summarize(res: NavResult, ds: Dataset, outages: Any) -> dict:
     """The summary.json content (docs/design.md §5 keys, plus details; with a smoothed
     solution, `smoothed` holds the same error keys for it)."""
     out, rms_out, _ = outage_errors(res, ds, outages)
@@ -189,7 +190,7 @@ def nees(res: NavResult, ds: Dataset, windows: list | None = None) -> dict:
         at_ref = (tg[j - 1] <= tq) & (tq <= tg[j]) & (tg[j] - tg[j - 1] <= 0.3)
         w = np.clip((tq - tg[j - 1]) / np.maximum(tg[j] - tg[j - 1], 1e-9), 0.0, 1.0)
 
-        def lerp(x):
+        def lerp(x: Any) -> Any:
             x = np.asarray(x)[gi]
             return (
                 x[j - 1] * (1 - w) + x[j] * w
@@ -368,7 +369,7 @@ def format_summary(s: dict) -> str:
             f"{o['final_horizontal_error_m']:>8.2f}{extra}"
         )
 
-    def f(x, unit="m"):
+    def f(x: Any, unit: Any = "m") -> Any:
         return "-" if x is None else f"{x:.3f} {unit}"
 
     lines.append(
@@ -450,7 +451,7 @@ def monte_carlo(
     starts: list[float],
     gnss_rate: float | None,
     smooth: bool = False,
-    **nav_kw,
+    **nav_kw: Any,
 ) -> dict:
     """Maximum horizontal error of one outage of `length` s at each start (seconds after
     the first GNSS epoch): one aided run, forked at each start into a run with that
@@ -541,7 +542,7 @@ def truncate(ds: Dataset, until: float) -> Dataset:
     return replace(ds, imu=imu, gnss=gnss, truth=truth)
 
 
-def evaluate(ds: Dataset, cfg: NavConfig, plan: EvalPlan, **nav_kw) -> dict:
+def evaluate(ds: Dataset, cfg: NavConfig, plan: EvalPlan, **nav_kw: Any) -> dict:
     """The evaluation protocol: parameters from the data before the split only, then
     per outage length the series in the evaluated window (causal and smoothed) and the
     Monte-Carlo over outage starts; NEES of the series run, inside and outside its

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -42,7 +43,7 @@ def _pad(H: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
-def _cross(a, b) -> np.ndarray:
+def _cross(a: Any, b: Any) -> np.ndarray:
     ax, ay, az = (float(x) for x in a)
     bx, by, bz = (float(x) for x in b)
     return np.array([ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx])

@@ -42,6 +42,7 @@ import math
 import sys
 import time
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -107,19 +108,19 @@ def outage_series(
     return out
 
 
-def outage_windows(t0: float, outages) -> list[tuple[float, float]]:
+def outage_windows(t0: float, outages: Any) -> list[tuple[float, float]]:
     """(start, length) relative to t0 -> [(t_start, t_end)] absolute."""
     return [(t0 + s, t0 + s + ln) for s, ln in outages]
 
 
-def in_windows(t: np.ndarray, windows) -> np.ndarray:
+def in_windows(t: np.ndarray, windows: Any) -> np.ndarray:
     m = np.zeros(len(t), dtype=bool)
     for a, b in windows:
         m |= (t >= a) & (t < b)
     return m
 
 
-def check_outages(outages, span: float) -> None:
+def check_outages(outages: Any, span: float) -> None:
     """Every outage inside the data (0 <= start, start + length <= span), else a
     ValueError with the numbers."""
     for s, ln in outages:
@@ -156,7 +157,7 @@ def static_flags(
     accelerometer's window sd below accel_sd_thr, window mean of the gyro [N,3], window
     sd of the gyro [N,3], window sd of the accelerometers [N,3])."""
 
-    def trailing(x):
+    def trailing(x: Any) -> Any:
         c = np.cumsum(np.vstack([np.zeros((1, x.shape[1])), x]), axis=0)
         s = np.empty_like(x)
         s[n - 1 :] = (c[n:] - c[:-n]) / n
@@ -303,7 +304,7 @@ class Navigator:
         self,
         ds: Dataset,
         cfg: NavConfig | None = None,
-        outages=(),
+        outages: Any = (),
         gnss_rate: float | None = None,
         *,
         inverse: InverseFn = gauss_jordan_inv,
@@ -601,7 +602,9 @@ class Navigator:
         self.P = P.astype(self.dtype)
 
     # -- the loop -------------------------------------------------------------------------
-    def _step(self, wx, wy, wz, fxb, fyb, fzb, d: float, t_end: float) -> None:
+    def _step(
+        self, wx: Any, wy: Any, wz: Any, fxb: Any, fyb: Any, fzb: Any, d: float, t_end: float
+    ) -> None:
         sd = self.sd
         ve0, vn0, vu0 = sd.ve, sd.vn, sd.vu
         fe, fn, fu = sd.step(wx, wy, wz, fxb, fyb, fzb, d)
@@ -719,7 +722,7 @@ class Navigator:
         self.k = k
         return self
 
-    def _constraints(self, k: int, tk: float, wx, wy, wz) -> None:
+    def _constraints(self, k: int, tk: float, wx: Any, wy: Any, wz: Any) -> None:
         cfg, inp, sd = self.cfg, self.inp, self.sd
         speed = math.hypot(float(sd.ve), float(sd.vn))
         # standstill: IMU quiet, corrected gyro mean near zero, and the vehicle not seen
@@ -837,7 +840,7 @@ class Navigator:
 def run(
     ds: Dataset,
     cfg: NavConfig | None = None,
-    outages=(),
+    outages: Any = (),
     gnss_rate: float | None = None,
     progress: bool = False,
     *,

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -84,7 +85,9 @@ class MountingCheck:
     outage_max_error_m: float
 
 
-def mounting_check(seed: int, aided: float = 120.0, outage: float = 20.0, **kw) -> MountingCheck:
+def mounting_check(
+    seed: int, aided: float = 120.0, outage: float = 20.0, **kw: Any
+) -> MountingCheck:
     ds = simulated(seed, aided=aided, **kw)
     truth = np.array(ds.notes["misalignment_deg"])
     res = run(ds, NavConfig(), [(aided, outage)], gnss_rate=1.0)
