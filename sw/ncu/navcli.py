@@ -448,6 +448,14 @@ def register(sub: Any) -> None:
     p.set_defaults(func=_allan)
 
     p = sub.add_parser(
+        "sim-check",
+        help="the navigator's goals on simulated drives (online mounting, white GNSS "
+        "noise at 10/75/100 Hz, tactical and MEMS)",
+    )
+    p.add_argument("--seeds", type=int, default=20, help="seeds of the mounting check")
+    p.set_defaults(func=_sim_check)
+
+    p = sub.add_parser(
         "nav-check",
         help="check IMU axes, time offset and mounting "
         "against a data set, on the data before a time limit",
