@@ -12,7 +12,9 @@
 // (about 2,000 LUTs for 10 products of 45 bits instead of 9 carry chains of 45), and
 // every adder's register sits in the slices of its own LUTs.
 // out_valid is high for one enabled cycle per dot product, with the sum on out_acc and
-// the tag given with its last phase (in_last). Sums wrap modulo 2^(C_DW + C_CW): exact
+// the tag given with its last phase (in_last); next_valid / next_acc / next_tag are
+// what out_* will hold after the next enabled edge (for a consumer that registers the
+// result itself). Sums wrap modulo 2^(C_DW + C_CW): exact
 // whenever the final sum fits, which the caller guarantees.
 // A C_DW x 18 product maps onto one MULT18X18 for C_DW <= 18 and onto two (a 17-bit
 // unsigned low part and a signed high part, added) for C_DW <= 35.
@@ -49,6 +51,10 @@ module dwt_mac #(
     output wire                   out_valid,
     output wire [C_DW+C_CW-1:0]   out_acc,
     output wire [C_TW-1:0]        out_tag,
+    // the finished dot product of the next enabled edge
+    output wire                   next_valid,
+    output wire [C_DW+C_CW-1:0]   next_acc,
+    output wire [C_TW-1:0]        next_tag,
     // an operation is somewhere in the pipeline
     output wire                   busy
 );
@@ -217,6 +223,9 @@ module dwt_mac #(
     assign out_valid = v4_q;
     assign out_acc   = acc_q;
     assign out_tag   = t4_q;
+    assign next_valid = v3_q && l3;
+    assign next_acc   = acc_d;
+    assign next_tag   = t3;
     assign busy      = v1_q || v2_q || vt_busy || v3_q || v4_q;
 
 endmodule

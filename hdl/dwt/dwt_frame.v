@@ -1,0 +1,296 @@
+// Frame state machine of dwt_db5_pipeline: the FSL framing (header, C_WINDOW samples,
+// status word, bad headers, truncated frames, data words outside a frame; frame format
+// in docs/design.md §4.2) and the sequence of passes of one frame (analysis of levels
+// 1..J, each followed by its median and T_j in the threshold modes, then the synthesis
+// of levels J..1 or the coefficient dump). Samples are saturated to C_DATA_WIDTH bits
+// and written, scaled to the internal word, at RAM address 0..C_WINDOW-1.
+//
+// Interface: the FSL slave side (s_read is already qualified with adv); the sample
+// write port; pass starts (one cycle each, with the level in lvl_next) and the frame's
+// level, level count and mode; the parts' idle flags; the status word, pushed into the
+// output FIFO one step ahead of the cycle it would leave (st_push in the cycle the
+// machine enters S_STATUS, see dwt_out), except a truncated frame's (st_trunc), which
+// is pushed in the cycle its cause arrives. Every register advances only when adv = 1.
+
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module dwt_frame #(
+    // samples per frame
+    parameter integer C_WINDOW     = 75,
+    // deepest decomposition a header may ask for
+    parameter integer C_MAX_LEVELS = 5,
+    // sample width D in bits
+    parameter integer C_DATA_WIDTH = 16,
+    // sample index width (the RAM address width)
+    parameter integer C_IW         = 8
+) (
+    input  wire                   clk,
+    input  wire                   rst,
+    input  wire                   adv,
+
+    // FSL slave side
+    input  wire                   s_exists,
+    input  wire                   s_control,
+    input  wire [31:0]            s_data,
+    output wire                   s_read,
+
+    // samples into the RAM
+    output reg                    smp_we,
+    output wire [C_IW-1:0]        smp_addr,
+    output wire [C_DATA_WIDTH+10:0] smp_word,
+
+    // passes: starts, the level being started, the frame's fields
+    output reg                    ana_start,
+    output reg                    syn_start,
+    output reg                    dump_start,
+    output reg                    med_start,
+    output reg                    thr_issue,
+    output reg  [2:0]             lvl_next,
+    output wire [2:0]             lvl,
+    output wire [2:0]             levels,
+    output wire [1:0]             mode,
+
+    // the parts
+    input  wire                   pass_done,    // reader, feed and MAC array idle
+    input  wire                   dump_done,    // the dump's words are all out of the RAM
+    input  wire                   med_busy,
+    input  wire                   mac_busy,
+    input  wire                   out_sat,      // an output sample saturated
+
+    // status word
+    output reg                    st_push,
+    output reg                    st_trunc,
+    output reg  [31:0]            st_word
+);
+
+    // ---------------------------------------------------------------- parameters
+    localparam integer D = C_DATA_WIDTH;
+    localparam integer F = 6;                    // fraction bits of internal words
+
+    // header fields and status bits (docs/design.md §4.2)
+    localparam integer HDR_LEVELS = 0;           // [2:0] levels J
+    localparam integer HDR_LVL_RSV = 3;          // reserved, must be 0
+    localparam integer HDR_MODE = 4;             // [5:4] mode
+    localparam integer HDR_MODE_RSV = 6;         // [7:6] reserved, must be 0
+    localparam integer HDR_TAG = 8;              // [15:8] channel tag
+    localparam integer ST_TAG = 8;               // [15:8] the header's tag
+    localparam integer ST_SAT = 16;              // a sample saturated
+    localparam integer ST_BAD = 17;              // bad header
+    localparam integer ST_TRUNC = 18;            // truncated frame
+
+    localparam [1:0] MODE_SOFT = 2'd0, MODE_HARD = 2'd1, MODE_COEF = 2'd3;
+
+    localparam [3:0] S_IDLE    = 4'd0,   // waiting for a header
+                     S_RECV    = 4'd1,   // samples into the RAM
+                     S_DISCARD = 4'd2,   // samples of a bad frame, dropped
+                     S_ANA     = 4'd3,   // analysis of level lvl
+                     S_MEDW    = 4'd5,   // median of |cD_lvl|
+                     S_THR     = 4'd6,   // T_lvl through the MAC array: issue
+                     S_THRW    = 4'd7,   // T_J: wait before the synthesis
+                     S_SYN     = 4'd8,   // reconstruction of level lvl - 1
+                     S_DUMP    = 4'd9,   // mode 3: coefficients out
+                     S_STATUS  = 4'd10;  // the status word leaves
+
+    localparam integer    LASTI = C_WINDOW - 1;
+    localparam [C_IW-1:0] LAST  = LASTI[C_IW-1:0];
+
+    initial begin
+        if (C_IW < $clog2(C_WINDOW)) begin
+            $display("dwt_frame: C_IW = %0d, must be >= $clog2(C_WINDOW)", C_IW);
+            $finish;
+        end
+    end
+
+    // ---------------------------------------------------------------- input samples
+    // a 32-bit word saturated to D bits, then scaled to the internal word
+    wire signed [31:0] in_s   = $signed(s_data);
+    wire               in_hi  = in_s > $signed((32'sd1 <<< (D - 1)) - 32'sd1);
+    wire               in_lo  = in_s < -$signed(32'sd1 <<< (D - 1));
+    wire [D-1:0]       in_sat = in_hi ? {1'b0, {(D-1){1'b1}}} :
+                                in_lo ? {1'b1, {(D-1){1'b0}}} : s_data[D-1:0];
+
+    assign smp_word = {{5{in_sat[D-1]}}, in_sat, {F{1'b0}}};
+
+    // header fields
+    wire [2:0] hdr_levels = s_data[HDR_LEVELS +: 3];
+    wire [1:0] hdr_mode   = s_data[HDR_MODE +: 2];
+    wire [7:0] hdr_tag    = s_data[HDR_TAG +: 8];
+    wire       hdr_bad    = (hdr_levels == 3'd0) || (hdr_levels > C_MAX_LEVELS[2:0]) ||
+                            s_data[HDR_LVL_RSV] || (s_data[HDR_MODE_RSV +: 2] != 2'b00);
+
+    // ---------------------------------------------------------------- state machine
+    reg  [3:0]      state_q, state_d;
+    reg  [2:0]      lvl_q;
+    reg  [2:0]      levels_q, levels_d;
+    reg  [1:0]      mode_q, mode_d;
+    reg  [7:0]      tag_q, tag_d;
+    reg             bad_q, bad_d;
+    reg             sat_q, sat_d;
+    reg  [C_IW-1:0] cnt_q, cnt_d;
+    reg             s_read_d;
+
+    wire thresholds = (mode_q == MODE_SOFT) || (mode_q == MODE_HARD);
+
+    always @* begin
+        state_d    = state_q;
+        lvl_next   = lvl_q;
+        levels_d   = levels_q;
+        mode_d     = mode_q;
+        tag_d      = tag_q;
+        bad_d      = bad_q;
+        sat_d      = sat_q;
+        cnt_d      = cnt_q;
+        s_read_d   = 1'b0;
+        smp_we     = 1'b0;
+        ana_start  = 1'b0;
+        syn_start  = 1'b0;
+        dump_start = 1'b0;
+        med_start  = 1'b0;
+        thr_issue  = 1'b0;
+        st_trunc   = 1'b0;
+        case (state_q)
+            S_IDLE: begin
+                if (s_exists) begin
+                    s_read_d = 1'b1;
+                    if (s_control) begin
+                        levels_d = hdr_levels;
+                        mode_d   = hdr_mode;
+                        tag_d    = hdr_tag;
+                        bad_d    = hdr_bad;
+                        sat_d    = 1'b0;
+                        cnt_d    = {C_IW{1'b0}};
+                        state_d  = hdr_bad ? S_DISCARD : S_RECV;
+                    end
+                end
+            end
+            S_RECV, S_DISCARD: begin
+                if (s_exists) begin
+                    if (s_control) begin
+                        // truncated frame: report it, the control word is the next header
+                        st_trunc = 1'b1;
+                        state_d  = S_IDLE;
+                    end else begin
+                        s_read_d = 1'b1;
+                        smp_we   = (state_q == S_RECV);
+                        sat_d    = sat_q || ((in_hi || in_lo) && state_q == S_RECV);
+                        cnt_d    = cnt_q + 1'b1;
+                        if (cnt_q == LAST) begin
+                            if (state_q == S_RECV) begin
+                                lvl_next  = 3'd1;
+                                ana_start = 1'b1;
+                                state_d   = S_ANA;
+                            end else begin
+                                state_d = S_STATUS;
+                            end
+                        end
+                    end
+                end
+            end
+            S_ANA: begin
+                if (pass_done) begin
+                    if (thresholds) begin
+                        med_start = 1'b1;
+                        state_d   = S_MEDW;
+                    end else if (lvl_q != levels_q) begin
+                        lvl_next  = lvl_q + 1'b1;
+                        ana_start = 1'b1;
+                    end else if (mode_q == MODE_COEF) begin
+                        dump_start = 1'b1;
+                        state_d    = S_DUMP;
+                    end else begin
+                        syn_start = 1'b1;
+                        state_d   = S_SYN;
+                    end
+                end
+            end
+            S_MEDW: begin
+                if (!med_busy) begin
+                    state_d = S_THR;
+                end
+            end
+            S_THR: begin
+                // T_lvl enters the MAC array while the next pass fills its window (no
+                // MAC work for 10 words); the synthesis needs T_J written first
+                thr_issue = 1'b1;
+                if (lvl_q != levels_q) begin
+                    lvl_next  = lvl_q + 1'b1;
+                    ana_start = 1'b1;
+                    state_d   = S_ANA;
+                end else begin
+                    state_d = S_THRW;
+                end
+            end
+            S_THRW: begin
+                if (!mac_busy) begin
+                    syn_start = 1'b1;
+                    state_d   = S_SYN;
+                end
+            end
+            S_SYN: begin
+                if (pass_done) begin
+                    if (lvl_q != 3'd1) begin
+                        lvl_next  = lvl_q - 1'b1;
+                        syn_start = 1'b1;
+                    end else begin
+                        state_d = S_STATUS;
+                    end
+                end
+            end
+            S_DUMP: begin
+                if (dump_done) begin
+                    state_d = S_STATUS;
+                end
+            end
+            S_STATUS: begin
+                state_d = S_IDLE;
+            end
+            default: begin
+                state_d = S_IDLE;
+            end
+        endcase
+        if (out_sat) begin
+            sat_d = 1'b1;
+        end
+        // the status word: pushed as the machine enters S_STATUS (or at once for a
+        // truncated frame), with the values the frame ends with
+        st_push = st_trunc || (state_d == S_STATUS && state_q != S_STATUS);
+        st_word = 32'd0;
+        st_word[ST_TAG +: 8] = tag_d;
+        st_word[ST_SAT]      = sat_d;
+        st_word[ST_BAD]      = bad_d;
+        st_word[ST_TRUNC]    = st_trunc;
+    end
+
+    always @(posedge clk) begin
+        if (rst) begin
+            state_q  <= S_IDLE;
+            lvl_q    <= 3'd0;
+            levels_q <= 3'd0;
+            mode_q   <= MODE_SOFT;
+            tag_q    <= 8'd0;
+            bad_q    <= 1'b0;
+            sat_q    <= 1'b0;
+            cnt_q    <= {C_IW{1'b0}};
+        end else if (adv) begin
+            state_q  <= state_d;
+            lvl_q    <= lvl_next;
+            levels_q <= levels_d;
+            mode_q   <= mode_d;
+            tag_q    <= tag_d;
+            bad_q    <= bad_d;
+            sat_q    <= sat_d;
+            cnt_q    <= cnt_d;
+        end
+    end
+
+    assign s_read   = s_read_d && adv;
+    assign smp_addr = cnt_q;
+    assign lvl      = lvl_q;
+    assign levels   = levels_q;
+    assign mode     = mode_q;
+
+endmodule
+
+`resetall

@@ -1,0 +1,270 @@
+// Sample reader of dwt_db5_pipeline: the read port of the core's RAM. It streams the
+// words of one pass: analysis of level j, the level-(j-1) approximation x_ext[m] for
+// m = -8 .. 2 L_j - 1, folded half-sample symmetrically (pywt mode 'symmetric'), into
+// the feed's queue; synthesis of level j, cA_j[i] and cD_j[i] alternately (cD marked
+// for thresholding); the coefficient dump, the regions cA_J, cD_J, ..., cD_1, to the
+// output FIFO; and, between passes, the serial median's reads of cD_j[idx].
+//
+// Interface: pass starts with their level (start_lvl; the dump uses levels); q_room:
+// the feed's queue can take the word read now; the RAM address (the RAM reads at every
+// enabled edge); w_*: what the RAM's output register holds (a word for the queue, to be
+// thresholded or not, for the dump, for the median); idle; dump_done: idle one step
+// late, because a dump issues its first read in its start cycle so that its words
+// reach the output FIFO one step ahead (see dwt_out). Parameters: the RAM map (docs/design.md §4.2) as
+// tables of 8 entries indexed by level: C_LENS (L_j), C_DBASES (cD_j), C_ABASES (the
+// approximation of level j, j = 0: the window). Every register advances when adv = 1.
+
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module dwt_reader #(
+    // RAM address width
+    parameter integer          C_RA     = 8,
+    // median index width
+    parameter integer          C_MW     = 6,
+    // RAM map: per level j = 0..7, C_RA bits each (0 beyond C_MAX_LEVELS); the defaults
+    // are the map of N = 75, J <= 5
+    parameter [8*C_RA-1:0]     C_LENS   = {16'd0, 8'd11, 8'd13, 8'd17, 8'd25, 8'd42, 8'd75},
+    parameter [8*C_RA-1:0]     C_DBASES = {16'd0, 8'd172, 8'd159, 8'd142, 8'd117, 8'd75, 8'd0},
+    parameter [8*C_RA-1:0]     C_ABASES = {16'd0, 8'd183, 8'd0, 8'd183, 8'd0, 8'd183, 8'd0}
+) (
+    input  wire            clk,
+    input  wire            rst,
+    input  wire            adv,
+
+    // pass starts
+    input  wire            ana_start,
+    input  wire            syn_start,
+    input  wire            dump_start,
+    input  wire            med_start,
+    input  wire [2:0]      start_lvl,   // level of the analysis / synthesis being started
+    input  wire [2:0]      lvl,         // level of the median
+    input  wire [2:0]      levels,      // levels of the frame (the dump)
+
+    // flow
+    input  wire            q_room,
+    input  wire            med_rd_req,
+    input  wire [C_MW-1:0] med_rd_idx,
+
+    // RAM read port and what its output register holds
+    output reg  [C_RA-1:0] rd_addr,
+    output wire            w_queue,     // a word for the feed's queue ...
+    output wire            w_thr,       // ... to be thresholded (cD of a synthesis)
+    output wire            w_dump,      // a word for the output FIFO
+    output wire            w_med,       // a value for the serial median
+    output wire            idle,
+    output wire            dump_done
+);
+
+    // ---------------------------------------------------------------- parameters
+    localparam integer IW = C_RA;        // lengths and indices
+    localparam integer NW = IW + 2;      // counters (up to 2 L + 8, and -8)
+    localparam [NW-1:0] EIGHT = 8;
+
+    localparam [1:0] R_NONE = 2'd0, R_ANA = 2'd1, R_SYN = 2'd2, R_DUMP = 2'd3;
+    localparam [1:0] RK_QUEUE = 2'd0, RK_QTHR = 2'd1, RK_DUMP = 2'd2, RK_MED = 2'd3;
+
+    initial begin
+        if (C_MW > C_RA) begin
+            $display("dwt_reader: C_MW = %0d, must be <= C_RA = %0d", C_MW, C_RA);
+            $finish;
+        end
+    end
+
+    function [IW-1:0] len_of(input [2:0] j);
+        len_of = C_LENS[j*IW +: IW];
+    endfunction
+
+    function [C_RA-1:0] dbase_of(input [2:0] j);
+        dbase_of = C_DBASES[j*C_RA +: C_RA];
+    endfunction
+
+    function [C_RA-1:0] abase_of(input [2:0] j);
+        abase_of = C_ABASES[j*C_RA +: C_RA];
+    endfunction
+
+    // ---------------------------------------------------------------- registers
+    reg  [1:0]      mode_q, mode_d;
+    reg  [NW-1:0]   left_q, left_d;     // reads still to issue in this region
+    reg  [NW-1:0]   m_q, m_d;           // position (signed in the analysis)
+    reg             sel_q, sel_d;       // synthesis: the next read is cD
+    reg  [C_RA-1:0] base_q, base_d;
+    reg  [C_RA-1:0] based_q, based_d;   // cD base (synthesis, median)
+    reg  [IW-1:0]   len_q, len_d;       // analysis: length of the folded sequence
+    reg  [2:0]      dlvl_q, dlvl_d;     // dump: level of the region
+    reg             dca_q, dca_d;       // dump: the region is cA_J
+    reg             rv_q;               // the RAM output register holds a word ...
+    reg  [1:0]      rk_q;               // ... of this kind
+    reg             dump_done_q;
+    reg             issue;
+    reg  [1:0]      kind;
+
+    // a dump issues its first read in its start cycle: its registers as they would
+    // be one step later (the other passes start in the next cycle)
+    reg  [1:0]      mode_c;
+    reg  [NW-1:0]   left_c, m_c;
+    reg  [C_RA-1:0] base_c;
+    reg  [2:0]      dlvl_c;
+    reg             dca_c;
+
+    always @* begin
+        mode_c = mode_q;
+        left_c = left_q;
+        m_c    = m_q;
+        base_c = base_q;
+        dlvl_c = dlvl_q;
+        dca_c  = dca_q;
+        if (dump_start) begin
+            mode_c = R_DUMP;
+            left_c = {2'b00, len_of(levels)};
+            m_c    = {NW{1'b0}};
+            base_c = abase_of(levels);
+            dlvl_c = levels;
+            dca_c  = 1'b1;
+        end
+    end
+
+    // ---------------------------------------------------------------- symmetric extension
+    wire signed [NW-1:0] m_s   = $signed(m_q);
+    wire signed [NW-1:0] len_s = $signed({2'b00, len_q});
+    reg         [NW-1:0] sym;
+
+    always @* begin
+        if (m_s < 0) begin
+            sym = ~m_q;
+        end else if (m_s >= len_s) begin
+            sym = {len_q, 1'b0} - 1'b1 - m_q;
+        end else begin
+            sym = m_q;
+        end
+    end
+
+    // ---------------------------------------------------------------- next state
+    wire [IW-1:0] syn_len  = len_of(start_lvl - 1'b1);
+    wire [IW-1:0] syn_nwin = (syn_len + 1'b1) >> 1;
+
+    always @* begin
+        mode_d  = mode_c;
+        left_d  = left_c;
+        m_d     = m_c;
+        sel_d   = sel_q;
+        base_d  = base_c;
+        based_d = based_q;
+        len_d   = len_q;
+        dlvl_d  = dlvl_c;
+        dca_d   = dca_c;
+        issue   = 1'b0;
+        rd_addr = base_c + m_c[C_RA-1:0];
+        kind    = RK_QUEUE;
+        case (mode_c)
+            R_ANA: begin
+                issue   = q_room;
+                rd_addr = base_q + sym[C_RA-1:0];
+            end
+            R_SYN: begin
+                issue   = q_room;
+                rd_addr = (sel_q ? based_q : base_q) + m_q[C_RA-1:0];
+                kind    = sel_q ? RK_QTHR : RK_QUEUE;
+            end
+            R_DUMP: begin
+                issue = 1'b1;
+                kind  = RK_DUMP;
+            end
+            default: begin
+                issue   = med_rd_req;
+                rd_addr = based_q + {{(C_RA-C_MW){1'b0}}, med_rd_idx};
+                kind    = RK_MED;
+            end
+        endcase
+        if (issue && mode_c != R_NONE) begin
+            left_d = left_c - 1'b1;
+            if (mode_c == R_SYN) begin
+                sel_d = !sel_q;
+                if (sel_q) begin
+                    m_d = m_c + 1'b1;
+                end
+            end else begin
+                m_d = m_c + 1'b1;
+            end
+            if (left_c == {{(NW-1){1'b0}}, 1'b1}) begin
+                mode_d = R_NONE;
+                if (mode_c == R_DUMP) begin
+                    // next region: cA_J -> cD_J -> cD_(J-1) -> ... -> cD_1
+                    m_d = {NW{1'b0}};
+                    if (dca_c) begin
+                        mode_d = R_DUMP;
+                        dca_d  = 1'b0;
+                        base_d = dbase_of(dlvl_c);
+                        left_d = {2'b00, len_of(dlvl_c)};
+                    end else if (dlvl_c != 3'd1) begin
+                        mode_d = R_DUMP;
+                        dlvl_d = dlvl_c - 1'b1;
+                        base_d = dbase_of(dlvl_c - 1'b1);
+                        left_d = {2'b00, len_of(dlvl_c - 1'b1)};
+                    end
+                end
+            end
+        end
+        // analysis / synthesis set-up (the frame machine starts one pass at a time)
+        if (ana_start) begin
+            // level start_lvl from the approximation of level start_lvl - 1
+            mode_d = R_ANA;
+            left_d = {1'b0, len_of(start_lvl), 1'b0} + EIGHT;
+            m_d    = -{{(NW-4){1'b0}}, 4'd8};
+            base_d = abase_of(start_lvl - 1'b1);
+            len_d  = len_of(start_lvl - 1'b1);
+        end
+        if (syn_start) begin
+            // (ceil(L_(j-1) / 2) + 4) pairs cA_j[i], cD_j[i]
+            mode_d  = R_SYN;
+            left_d  = {1'b0, syn_nwin, 1'b0} + EIGHT;
+            m_d     = {NW{1'b0}};
+            sel_d   = 1'b0;
+            base_d  = abase_of(start_lvl);
+            based_d = dbase_of(start_lvl);
+        end
+        if (med_start) begin
+            based_d = dbase_of(lvl);
+        end
+    end
+
+    always @(posedge clk) begin
+        if (adv) begin
+            left_q  <= left_d;
+            m_q     <= m_d;
+            sel_q   <= sel_d;
+            base_q  <= base_d;
+            based_q <= based_d;
+            len_q   <= len_d;
+            dlvl_q  <= dlvl_d;
+            dca_q   <= dca_d;
+            rk_q    <= kind;
+        end
+    end
+
+    always @(posedge clk) begin
+        if (rst) begin
+            mode_q      <= R_NONE;
+            rv_q        <= 1'b0;
+            dump_done_q <= 1'b0;
+        end else if (adv) begin
+            mode_q      <= mode_d;
+            rv_q        <= issue;
+            dump_done_q <= (mode_c == R_NONE) && !rv_q;
+        end
+    end
+
+    assign w_queue   = rv_q && (rk_q == RK_QUEUE || rk_q == RK_QTHR);
+    assign w_thr     = (rk_q == RK_QTHR);
+    assign w_dump    = rv_q && (rk_q == RK_DUMP);
+    assign w_med     = rv_q && (rk_q == RK_MED);
+    assign idle      = (mode_q == R_NONE) && !rv_q;
+    assign dump_done = dump_done_q;
+
+    // the top bits of the fold, which the bounds leave unused
+    wire unused_bits = ^sym[NW-1:C_RA];
+
+endmodule
+
+`resetall
