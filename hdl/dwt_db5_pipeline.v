@@ -5,6 +5,14 @@
 // sqrt(2 ln(N / 2^j)), reconstruction; or the coefficients themselves. Bit-exact with
 // ncu.wavelet.denoise_fixed. Cycle counts: `make latency`; area: `make area`.
 //
+// Fixed point (D = C_DATA_WIDTH): internal words of W = D + 11 bits with F = 6 fraction
+// bits (unit: one input LSB); taps h_q = round(h * 2^17), 18 bits; each filter output
+// is the exact sum of 10 products rounded half up, (acc + 2^16) >>> 17, the final
+// sample rounded once, (acc + 2^22) >>> 23. With full-scale inputs the coefficients
+// stay below 16x and the reconstruction below 20x full scale for J <= 5, N = 10..1024
+// (ncu.wavelet.worst_case_gains, exact bounds with the boundary folding), so no
+// internal word overflows; only the final D-bit sample can saturate.
+//
 // Block diagram (one clock; every register advances when the output stage's adv = 1):
 //
 //   FSL in -> dwt_frame ----(samples)----> ram_sdp <--(results)---+
@@ -96,6 +104,9 @@ module dwt_db5_pipeline #(
     localparam integer RA = $clog2(DEPTH);          // RAM address
     localparam integer MW = $clog2(L1 + 1);         // median index / count
     localparam integer TW = 2 + RA + MW;            // MAC tag: kind, address, index
+    localparam integer TAG_IDX  = 0;                // dwt_feed's tag fields
+    localparam integer TAG_ADDR = MW;
+    localparam integer TAG_KIND = MW + RA;
 
     // the map by level j = 0..7 (RA bits per entry): L_j, base of cD_j, base of the
     // approximation of level j (j = 0: the window)
@@ -151,7 +162,7 @@ module dwt_db5_pipeline #(
     wire [RA-1:0]   smp_addr;
     wire [W-1:0]    smp_word;
     wire            ana_start, syn_start, dump_start, med_start, thr_issue;
-    wire [2:0]      lvl_next, lvl, levels;
+    wire [2:0]      start_lvl, lvl, levels;
     wire [1:0]      mode;
     wire            st_push, st_trunc;
     wire [31:0]     st_word;
@@ -178,13 +189,13 @@ module dwt_db5_pipeline #(
     wire            y_sat;
 
     // a finished dot product: kind, RAM address, median index (dwt_feed's tag)
-    wire [1:0]      res_kind = mac_tag[TW-1 -: 2];
-    wire [RA-1:0]   res_addr = mac_tag[MW +: RA];
-    wire [MW-1:0]   res_idx  = mac_tag[MW-1:0];
+    wire [1:0]      res_kind = mac_tag[TAG_KIND +: 2];
+    wire [RA-1:0]   res_addr = mac_tag[TAG_ADDR +: RA];
+    wire [MW-1:0]   res_idx  = mac_tag[TAG_IDX +: MW];
     // a filter output on F fraction bits: (acc + 2^16) >>> 17 (the bias is in acc)
     wire [W-1:0]    res_word = mac_acc[HF +: W];
     wire            res_ram  = mac_valid && (res_kind == K_RAM || res_kind == K_RAMMED);
-    wire            next_out = mac_next_valid && (mac_next_tag[TW-1 -: 2] == K_OUT);
+    wire            next_out = mac_next_valid && (mac_next_tag[TAG_KIND +: 2] == K_OUT);
 
     wire            pass_done = rd_idle && feed_idle && !mac_busy;
 
@@ -214,7 +225,7 @@ module dwt_db5_pipeline #(
         .smp_we(smp_we), .smp_addr(smp_addr), .smp_word(smp_word),
         .ana_start(ana_start), .syn_start(syn_start), .dump_start(dump_start),
         .med_start(med_start), .thr_issue(thr_issue),
-        .lvl_next(lvl_next), .lvl(lvl), .levels(levels), .mode(mode),
+        .start_lvl(start_lvl), .lvl(lvl), .levels(levels), .mode(mode),
         .pass_done(pass_done), .dump_done(dump_done), .med_busy(med_busy),
         .mac_busy(mac_busy), .out_sat(y_sat),
         .st_push(st_push), .st_trunc(st_trunc), .st_word(st_word)
@@ -229,7 +240,7 @@ module dwt_db5_pipeline #(
     ) u_reader (
         .clk(FSL_Clk), .rst(FSL_Rst), .adv(adv),
         .ana_start(ana_start), .syn_start(syn_start), .dump_start(dump_start),
-        .med_start(med_start), .start_lvl(lvl_next), .lvl(lvl), .levels(levels),
+        .med_start(med_start), .start_lvl(start_lvl), .lvl(lvl), .levels(levels),
         .q_room(q_room), .med_rd_req(med_rd_req), .med_rd_idx(med_rd_idx),
         .rd_addr(rd_addr),
         .w_queue(w_queue), .w_thr(w_thr), .w_dump(w_dump), .w_med(w_med),
@@ -261,7 +272,7 @@ module dwt_db5_pipeline #(
         .C_LENS(LENS)
     ) u_threshold (
         .clk(FSL_Clk), .rst(FSL_Rst), .adv(adv),
-        .mode(mode), .lvl(lvl), .start_lvl(lvl_next), .syn_start(syn_start),
+        .mode(mode), .lvl(lvl), .start_lvl(start_lvl), .syn_start(syn_start),
         .med_start(med_start), .med_busy(med_busy),
         .med_load(mac_valid && res_kind == K_RAMMED), .med_idx(res_idx), .med_word(res_word),
         .med_rd_req(med_rd_req), .med_rd_idx(med_rd_idx), .med_rd_valid(w_med),
@@ -281,7 +292,7 @@ module dwt_db5_pipeline #(
         .C_ABASES(ABASES)
     ) u_feed (
         .clk(FSL_Clk), .rst(FSL_Rst), .adv(adv),
-        .ana_start(ana_start), .syn_start(syn_start), .start_lvl(lvl_next), .mode(mode),
+        .ana_start(ana_start), .syn_start(syn_start), .start_lvl(start_lvl), .mode(mode),
         .thr_issue(thr_issue), .thr_lvl(lvl), .thr_data(thr_data), .thr_coef(thr_coef),
         .thr_bias(thr_bias),
         .q_push(w_queue), .q_word(q_word), .q_room(q_room), .idle(feed_idle),
@@ -304,7 +315,7 @@ module dwt_db5_pipeline #(
     );
 
     // the next result's address and index go to the RAM and the median a cycle later
-    wire unused_tag = ^mac_next_tag[TW-3:0];
+    wire unused_tag = ^mac_next_tag[TAG_KIND-1:0];
 
 endmodule
 

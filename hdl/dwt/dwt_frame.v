@@ -6,7 +6,7 @@
 // and written, scaled to the internal word, at RAM address 0..C_WINDOW-1.
 //
 // Interface: the FSL slave side (s_read is already qualified with adv); the sample
-// write port; pass starts (one cycle each, with the level in lvl_next) and the frame's
+// write port; pass starts (one cycle each, with the level in start_lvl) and the frame's
 // level, level count and mode; the parts' idle flags; the status word, pushed into the
 // output FIFO one step ahead of the cycle it would leave (st_push in the cycle the
 // machine enters S_STATUS, see dwt_out), except a truncated frame's (st_trunc), which
@@ -47,7 +47,7 @@ module dwt_frame #(
     output reg                    dump_start,
     output reg                    med_start,
     output reg                    thr_issue,
-    output reg  [2:0]             lvl_next,
+    output wire [2:0]             start_lvl,
     output wire [2:0]             lvl,
     output wire [2:0]             levels,
     output wire [1:0]             mode,
@@ -122,27 +122,27 @@ module dwt_frame #(
 
     // ---------------------------------------------------------------- state machine
     reg  [3:0]      state_q, state_d;
-    reg  [2:0]      lvl_q;
+    reg  [2:0]      lvl_q, lvl_d;
     reg  [2:0]      levels_q, levels_d;
     reg  [1:0]      mode_q, mode_d;
     reg  [7:0]      tag_q, tag_d;
     reg             bad_q, bad_d;
     reg             sat_q, sat_d;
     reg  [C_IW-1:0] cnt_q, cnt_d;
-    reg             s_read_d;
+    reg             read_word;
 
     wire thresholds = (mode_q == MODE_SOFT) || (mode_q == MODE_HARD);
 
     always @* begin
         state_d    = state_q;
-        lvl_next   = lvl_q;
+        lvl_d      = lvl_q;
         levels_d   = levels_q;
         mode_d     = mode_q;
         tag_d      = tag_q;
         bad_d      = bad_q;
         sat_d      = sat_q;
         cnt_d      = cnt_q;
-        s_read_d   = 1'b0;
+        read_word  = 1'b0;
         smp_we     = 1'b0;
         ana_start  = 1'b0;
         syn_start  = 1'b0;
@@ -153,7 +153,7 @@ module dwt_frame #(
         case (state_q)
             S_IDLE: begin
                 if (s_exists) begin
-                    s_read_d = 1'b1;
+                    read_word = 1'b1;
                     if (s_control) begin
                         levels_d = hdr_levels;
                         mode_d   = hdr_mode;
@@ -172,13 +172,13 @@ module dwt_frame #(
                         st_trunc = 1'b1;
                         state_d  = S_IDLE;
                     end else begin
-                        s_read_d = 1'b1;
-                        smp_we   = (state_q == S_RECV);
-                        sat_d    = sat_q || ((in_hi || in_lo) && state_q == S_RECV);
-                        cnt_d    = cnt_q + 1'b1;
+                        read_word = 1'b1;
+                        smp_we    = (state_q == S_RECV);
+                        sat_d     = sat_q || ((in_hi || in_lo) && state_q == S_RECV);
+                        cnt_d     = cnt_q + 1'b1;
                         if (cnt_q == LAST) begin
                             if (state_q == S_RECV) begin
-                                lvl_next  = 3'd1;
+                                lvl_d     = 3'd1;
                                 ana_start = 1'b1;
                                 state_d   = S_ANA;
                             end else begin
@@ -194,7 +194,7 @@ module dwt_frame #(
                         med_start = 1'b1;
                         state_d   = S_MEDW;
                     end else if (lvl_q != levels_q) begin
-                        lvl_next  = lvl_q + 1'b1;
+                        lvl_d     = lvl_q + 1'b1;
                         ana_start = 1'b1;
                     end else if (mode_q == MODE_COEF) begin
                         dump_start = 1'b1;
@@ -215,7 +215,7 @@ module dwt_frame #(
                 // MAC work for 10 words); the synthesis needs T_J written first
                 thr_issue = 1'b1;
                 if (lvl_q != levels_q) begin
-                    lvl_next  = lvl_q + 1'b1;
+                    lvl_d     = lvl_q + 1'b1;
                     ana_start = 1'b1;
                     state_d   = S_ANA;
                 end else begin
@@ -231,7 +231,7 @@ module dwt_frame #(
             S_SYN: begin
                 if (pass_done) begin
                     if (lvl_q != 3'd1) begin
-                        lvl_next  = lvl_q - 1'b1;
+                        lvl_d     = lvl_q - 1'b1;
                         syn_start = 1'b1;
                     end else begin
                         state_d = S_STATUS;
@@ -275,7 +275,7 @@ module dwt_frame #(
             cnt_q    <= {C_IW{1'b0}};
         end else if (adv) begin
             state_q  <= state_d;
-            lvl_q    <= lvl_next;
+            lvl_q    <= lvl_d;
             levels_q <= levels_d;
             mode_q   <= mode_d;
             tag_q    <= tag_d;
@@ -285,7 +285,8 @@ module dwt_frame #(
         end
     end
 
-    assign s_read   = s_read_d && adv;
+    assign s_read    = read_word && adv;
+    assign start_lvl = lvl_d;
     assign smp_addr = cnt_q;
     assign lvl      = lvl_q;
     assign levels   = levels_q;

@@ -220,13 +220,13 @@ module dwt_mac #(
         end
     end
 
-    assign out_valid = v4_q;
-    assign out_acc   = acc_q;
-    assign out_tag   = t4_q;
+    assign out_valid  = v4_q;
+    assign out_acc    = acc_q;
+    assign out_tag    = t4_q;
     assign next_valid = v3_q && l3;
     assign next_acc   = acc_d;
     assign next_tag   = t3;
-    assign busy      = v1_q || v2_q || vt_busy || v3_q || v4_q;
+    assign busy       = v1_q || v2_q || vt_busy || v3_q || v4_q;
 
 endmodule
 
