@@ -1,0 +1,326 @@
+// matinv6x6 lanes: the arithmetic. C_LANES lanes of fp32_mul -> fp32_addsub behind one
+// operand stage, with the tags that travel beside them (docs/design.md §4.1).
+//
+// The clock after an issue, the memory words of the issued group are here and the
+// operand stage forms, per lane holding column j of row r in step c:
+//   scale  m[c][j] * pivinv, then (-0) + product     (column c itself: 1.0 * pivinv)
+//   elim   m[r][j] - m[c][j] * dum                   (column c itself: 0 - ...)
+//   score  |m[p][c]| * q_p on lane 0 (pivot search), not added
+// dum = m[r][c] comes from the op's first read (the group holding column c). The scaled
+// pivot row m[c][*] is caught at the multiplier outputs into a small buffer (LUT RAM,
+// or a register with one group), or forwarded straight from them to the first elim.
+// Every result reaches the write-back (wb_*) exactly C_MUL_LATENCY + C_ADD_LATENCY
+// clocks after its operand stage. The tags' valid bits are the truth (the units' own
+// out_valid is not used): kill (a frame start) empties the pipelines.
+//
+// Interface: issue (ro_*, iss_*, step) from matinv_seq, scores from matinv_pivot, the
+// registered reads rd0 / rd1 of both memories (step c reads memory c mod 2), the
+// reciprocal from matinv_pivinv. Out: products leaving the multipliers (mo_*, mul_*),
+// results leaving the adders (wb_*), and each unit's flags for matinv_status.
+//
+// Parameters: C_LANES (1, 2, 3, 6), C_MUL_LATENCY / C_ADD_LATENCY (passed to the
+// units), C_BYPASS (1: the reciprocal may be taken from the divider output).
+
+`resetall
+`timescale 1ns / 1ps
+`default_nettype none
+
+module matinv_lanes #(
+    // multiply-subtract lanes (1, 2, 3 or 6)
+    parameter integer C_LANES       = 1,
+    // fp32_mul pipeline depth (clocks)
+    parameter integer C_MUL_LATENCY = 4,
+    // fp32_addsub pipeline depth (clocks)
+    parameter integer C_ADD_LATENCY = 5,
+    // 1: a scale may take its reciprocal as it leaves the divider
+    parameter integer C_BYPASS      = 0
+) (
+    input  wire                   clk,
+    input  wire                   rst,
+    input  wire                   kill,
+
+    // row op issued (matinv_seq)
+    input  wire                   ro_issue,
+    input  wire                   ro_start,
+    input  wire                   iss_scale,
+    input  wire                   iss_last,
+    input  wire [2:0]             iss_phys,
+    input  wire [2:0]             iss_grp,
+    input  wire [2:0]             step,
+
+    // score issued (matinv_pivot)
+    input  wire                   score_issue,
+    input  wire [2:0]             score_pos,
+    input  wire [2:0]             score_step,
+    input  wire [31:0]            score_a,
+    input  wire [31:0]            score_b,
+
+    // memory words read for the issue of the previous clock
+    input  wire [32*C_LANES-1:0]  rd0,
+    input  wire [32*C_LANES-1:0]  rd1,
+
+    // reciprocal of the step's pivot (matinv_pivinv)
+    input  wire [31:0]            pivinv,
+    input  wire                   recip_now,
+    input  wire [2:0]             recip_now_step,
+    input  wire [31:0]            recip_res,
+
+    // products leaving the multipliers
+    output wire                   mo_valid,
+    output wire                   mo_score,       // a score (lane 0 only)
+    output wire [2:0]             mo_pos,
+    output wire [31:0]            mo_res,         // lane 0's product
+    output wire [5*C_LANES-1:0]   mul_flags,
+
+    // results leaving the adders: write-back
+    output wire                   wb_valid,
+    output wire [2:0]             wb_phys,
+    output wire [2:0]             wb_grp,
+    output wire [2:0]             wb_step,
+    output wire                   wb_last,
+    output wire [32*C_LANES-1:0]  wb_data,
+    output wire [5*C_LANES-1:0]   add_flags
+);
+
+    localparam integer L  = C_LANES;
+    localparam integer G  = (C_LANES >= 1 && C_LANES <= 6) ? 6 / C_LANES : 1;
+    localparam integer GW = (G > 1) ? $clog2(G) : 1;
+    localparam integer LW = (L > 1) ? $clog2(L) : 1;
+    localparam integer M  = C_MUL_LATENCY;
+    localparam integer A  = C_ADD_LATENCY;
+    localparam [2:0] L3 = L[2:0];
+
+    localparam [31:0] F_ONE      = 32'h3F80_0000;
+    localparam [31:0] F_NEG_ZERO = 32'h8000_0000;
+
+    // kinds of operation
+    localparam [1:0] K_SCALE = 2'd0;
+    localparam [1:0] K_ELIM  = 2'd1;
+    localparam [1:0] K_SCORE = 2'd2;
+
+    // tag fields {kind, phys, grp, step, last, pos}: bit offsets
+    localparam integer T_POS  = 0;
+    localparam integer T_LAST = 3;
+    localparam integer T_STEP = 4;
+    localparam integer T_GRP  = 7;
+    localparam integer T_PHYS = T_GRP + GW;
+    localparam integer T_KIND = T_PHYS + 3;
+    localparam integer TW     = T_KIND + 2;
+
+    // column j -> its lane, j mod C_LANES (3 bits per column)
+    localparam [17:0] LANE_TAB = (C_LANES == 1) ? 18'd0 :
+                                 (C_LANES == 2) ? {3'd1, 3'd0, 3'd1, 3'd0, 3'd1, 3'd0} :
+                                 (C_LANES == 3) ? {3'd2, 3'd1, 3'd0, 3'd2, 3'd1, 3'd0} :
+                                                  {3'd5, 3'd4, 3'd3, 3'd2, 3'd1, 3'd0};
+
+    function [LW-1:0] lane_of(input [2:0] col);
+        lane_of = LANE_TAB[3*col +: LW];
+    endfunction
+
+    // column of lane `lane` in group `grp`
+    function [2:0] col_of(input [GW-1:0] grp, input [2:0] lane);
+        col_of = {{(3-GW){1'b0}}, grp} * L3 + lane;
+    endfunction
+
+    // word `lane` of an L-word bus
+    function [31:0] lane32(input [32*L-1:0] bus, input [LW-1:0] lane);
+        integer i;
+        begin
+            lane32 = bus[31:0];
+            for (i = 1; i < L; i = i + 1) begin
+                if (lane == i[LW-1:0]) lane32 = bus[32*i +: 32];
+            end
+        end
+    endfunction
+
+    // ================================================================ operand stage
+    reg           s1_valid_q, s1_valid_d;
+    reg  [1:0]    s1_kind_q, s1_kind_d;
+    reg  [2:0]    s1_phys_q, s1_phys_d;
+    reg  [GW-1:0] s1_grp_q, s1_grp_d;
+    reg  [2:0]    s1_step_q, s1_step_d;
+    reg           s1_last_q, s1_last_d;
+    reg           s1_first_q, s1_first_d;     // first group of its row op
+    reg  [2:0]    s1_pos_q, s1_pos_d;
+    reg  [31:0]   sc_a_q, sc_a_d;             // score operands |m[p][c]|, q_p
+    reg  [31:0]   sc_b_q, sc_b_d;
+    reg  [31:0]   dum_q, dum_d;               // m[r][c] of the elim row op
+
+    wire [32*L-1:0] mul_res;       // products leaving the multipliers
+    wire [TW-1:0] mo_tag;
+    wire [1:0]    mo_kind = mo_tag[T_KIND +: 2];
+    wire [GW-1:0] mo_grp  = mo_tag[T_GRP +: GW];
+
+    // the row read now (memory s1_step[0]) and dum: m[r][c] from the first read
+    wire [32*L-1:0] s1_rd  = s1_step_q[0] ? rd1 : rd0;
+    wire [31:0]     s1_dum = s1_first_q ? lane32(s1_rd, lane_of(s1_step_q)) : dum_q;
+    // scaled pivot word leaving the multipliers now (forwarded to the first elim; only
+    // possible when an elim can start before the scale has issued all its groups' M)
+    wire            fwd    = (G <= M) && mo_valid && mo_kind == K_SCALE && mo_grp == s1_grp_q;
+    // the reciprocal leaving the divider now (a scale started one clock early)
+    wire [31:0]     s1_pivinv = (C_BYPASS != 0 && recip_now && recip_now_step == s1_step_q)
+                                ? recip_res : pivinv;
+
+    always @* begin
+        s1_valid_d = ro_issue || score_issue;
+        s1_kind_d  = score_issue ? K_SCORE : (iss_scale ? K_SCALE : K_ELIM);
+        s1_phys_d  = iss_phys;
+        s1_grp_d   = iss_grp[GW-1:0];
+        s1_step_d  = score_issue ? score_step : step;
+        s1_last_d  = iss_last;
+        s1_first_d = ro_start;
+        s1_pos_d   = score_pos;
+        sc_a_d     = score_issue ? score_a : sc_a_q;
+        sc_b_d     = score_issue ? score_b : sc_b_q;
+        dum_d      = (s1_valid_q && s1_first_q && s1_kind_q == K_ELIM) ? s1_dum : dum_q;
+    end
+
+    always @(posedge clk) begin
+        if (rst || kill) begin
+            s1_valid_q <= 1'b0;
+        end else begin
+            s1_valid_q <= s1_valid_d;
+        end
+        s1_kind_q  <= s1_kind_d;
+        s1_phys_q  <= s1_phys_d;
+        s1_grp_q   <= s1_grp_d;
+        s1_step_q  <= s1_step_d;
+        s1_last_q  <= s1_last_d;
+        s1_first_q <= s1_first_d;
+        s1_pos_q   <= s1_pos_d;
+        sc_a_q     <= sc_a_d;
+        sc_b_q     <= sc_b_d;
+        dum_q      <= dum_d;
+    end
+
+    wire [TW-1:0] s1_tag = {s1_kind_q, s1_phys_q, s1_grp_q, s1_step_q, s1_last_q, s1_pos_q};
+
+    reg  [32*L-1:0] mul_a;
+    reg  [32*L-1:0] mul_b;
+    reg  [32*L-1:0] old_val;       // minuend (elim) or -0 (scale), for the adder
+    reg  [L-1:0]    mul_in_valid;
+    wire [32*L-1:0] prow_rd;       // scaled pivot row, the words of group s1_grp
+
+    always @* begin : operands
+        integer k;
+        reg        pc;             // this lane holds the pivot column c
+        reg [31:0] rd;
+        for (k = 0; k < L; k = k + 1) begin
+            pc = (col_of(s1_grp_q, k[2:0]) == s1_step_q);
+            rd = s1_rd[32*k +: 32];
+            mul_in_valid[k] = s1_valid_q && (s1_kind_q != K_SCORE || k == 0);
+            case (s1_kind_q)
+                K_SCALE: begin
+                    mul_a[32*k +: 32]   = pc ? F_ONE : rd;
+                    mul_b[32*k +: 32]   = s1_pivinv;
+                    old_val[32*k +: 32] = F_NEG_ZERO;
+                end
+                K_ELIM: begin
+                    mul_a[32*k +: 32]   = fwd ? mul_res[32*k +: 32] : prow_rd[32*k +: 32];
+                    mul_b[32*k +: 32]   = s1_dum;
+                    old_val[32*k +: 32] = pc ? 32'd0 : rd;
+                end
+                default: begin
+                    mul_a[32*k +: 32]   = sc_a_q;
+                    mul_b[32*k +: 32]   = sc_b_q;
+                    old_val[32*k +: 32] = 32'd0;
+                end
+            endcase
+        end
+    end
+
+    // ================================================================ lanes
+    wire [32*L-1:0] old_dly;       // minuends, aligned with the products
+    wire [L-1:0]    mul_ov;
+    wire [L-1:0]    add_ov;
+    wire            mo_scale = mo_valid && mo_kind == K_SCALE;
+    wire            add_in_valid = mo_valid && mo_kind != K_SCORE;
+    wire            add_sub      = (mo_kind == K_ELIM);
+
+    delay_line #(.C_WIDTH(32 * L), .C_DELAY(M)) u_old_dly (
+        .clk(clk), .rst(rst), .in_d(old_val), .out_q(old_dly));
+
+    genvar gk;
+    generate
+        for (gk = 0; gk < L; gk = gk + 1) begin : g_lane
+            // scaled pivot row, words of this lane by group (LUT RAM, or a register)
+            if (G > 1) begin : g_prow_ram
+                (* ram_style = "distributed" *)
+                reg [31:0] prow_mem [0:G-1];
+                always @(posedge clk) begin
+                    if (mo_scale) begin
+                        prow_mem[mo_grp] <= mul_res[32*gk +: 32];
+                    end
+                end
+                assign prow_rd[32*gk +: 32] = prow_mem[s1_grp_q];
+            end else begin : g_prow_reg
+                reg [31:0] prow_q, prow_d;
+                always @* begin
+                    prow_d = mo_scale ? mul_res[32*gk +: 32] : prow_q;
+                end
+                always @(posedge clk) begin
+                    prow_q <= prow_d;
+                end
+                assign prow_rd[32*gk +: 32] = prow_q;
+            end
+
+            fp32_mul #(
+                .C_LATENCY(C_MUL_LATENCY)
+            ) u_mul (
+                .clk(clk),
+                .rst(rst),
+                .in_valid(mul_in_valid[gk]),
+                .in_a(mul_a[32*gk +: 32]),
+                .in_b(mul_b[32*gk +: 32]),
+                .out_valid(mul_ov[gk]),
+                .out_result(mul_res[32*gk +: 32]),
+                .out_flags(mul_flags[5*gk +: 5])
+            );
+
+            fp32_addsub #(
+                .C_LATENCY(C_ADD_LATENCY)
+            ) u_add (
+                .clk(clk),
+                .rst(rst),
+                .in_valid(add_in_valid),
+                .in_a(old_dly[32*gk +: 32]),
+                .in_b(mul_res[32*gk +: 32]),
+                .in_sub(add_sub),
+                .out_valid(add_ov[gk]),
+                .out_result(wb_data[32*gk +: 32]),
+                .out_flags(add_flags[5*gk +: 5])
+            );
+        end
+    endgenerate
+
+    // ================================================================ tags
+    wire          mt_valid;
+    wire          at_valid;
+    wire [TW-1:0] ao_tag;
+
+    delay_line #(.C_WIDTH(1), .C_DELAY(M), .C_RESET(1)) u_mul_valid (
+        .clk(clk), .rst(rst || kill), .in_d(s1_valid_q), .out_q(mt_valid));
+    delay_line #(.C_WIDTH(TW), .C_DELAY(M)) u_mul_tag (
+        .clk(clk), .rst(rst), .in_d(s1_tag), .out_q(mo_tag));
+    delay_line #(.C_WIDTH(1), .C_DELAY(A), .C_RESET(1)) u_add_valid (
+        .clk(clk), .rst(rst || kill), .in_d(add_in_valid), .out_q(at_valid));
+    delay_line #(.C_WIDTH(TW), .C_DELAY(A)) u_add_tag (
+        .clk(clk), .rst(rst), .in_d(mo_tag), .out_q(ao_tag));
+
+    // none in a restart clock
+    assign mo_valid = mt_valid && !kill;
+    assign mo_score = (mo_kind == K_SCORE);
+    assign mo_pos   = mo_tag[T_POS +: 3];
+    assign mo_res   = mul_res[31:0];
+    assign wb_valid = at_valid && !kill;
+    assign wb_phys  = ao_tag[T_PHYS +: 3];
+    assign wb_grp   = {{(3-GW){1'b0}}, ao_tag[T_GRP +: GW]};
+    assign wb_step  = ao_tag[T_STEP +: 3];
+    assign wb_last  = ao_tag[T_LAST];
+
+    wire unused = ^{iss_grp, mo_tag[T_PHYS +: 3], mo_tag[T_STEP +: 3], mo_tag[T_LAST],
+                    ao_tag[T_KIND +: 2], ao_tag[T_POS +: 3], mul_ov, add_ov};
+
+endmodule
+
+`resetall
