@@ -1,0 +1,1 @@
+../../../../hdl/dwt/dwt_feed.v
