@@ -25,7 +25,9 @@ module axis_dwt_db5_pipeline #(
     // dwt_db5_pipeline: multiply-accumulate units, 1, 2, 5 or 10
     parameter integer C_MACS         = 10,
     // dwt_db5_pipeline: median, 0 bit-serial, 1 parallel
-    parameter integer C_MEDIAN_STYLE = 1
+    parameter integer C_MEDIAN_STYLE = 1,
+    // dwt_db5_pipeline: internal memories, 0 automatic, 1 block RAM, 2 LUT RAM
+    parameter integer C_MEM_STYLE    = 0
 ) (
     input  wire        aclk,
     input  wire        aresetn,
@@ -82,7 +84,8 @@ module axis_dwt_db5_pipeline #(
         .C_DATA_WIDTH   (C_DATA_WIDTH),
         .C_COEF_FRAC    (C_COEF_FRAC),
         .C_MACS         (C_MACS),
-        .C_MEDIAN_STYLE (C_MEDIAN_STYLE)
+        .C_MEDIAN_STYLE (C_MEDIAN_STYLE),
+        .C_MEM_STYLE    (C_MEM_STYLE)
     ) u_core (
         .FSL_Clk       (aclk),
         .FSL_Rst       (rst),
