@@ -297,3 +297,72 @@ class KernelBench(Bench):
             await FallingEdge(self.dut.clk)
         assert not int(self.dut.k_rst.value), "FSL_Rst stuck after SYS_Rst"
         self.sink.clear()
+
+
+# ------------------------------------------------------------------------ processor port
+class FslPort:
+    """The processor's side of two links, as MicroBlaze's blocking `put` / `get`: the
+    master side `<prefix>M_Data, _Control, _Write, _Full` (to a kernel) and the slave
+    side `<prefix>S_Data, _Control, _Read, _Exists` (from it). Unlike FslSource /
+    FslSink it is only awake during a put or a get, so a long simulation with idle
+    links costs no Python per clock. Outputs change on the falling edge from the flags
+    sampled there; a word moves at the next rising edge. Both calls return at a falling
+    edge (the times a caller takes with get_sim_time are falling edges)."""
+
+    def __init__(self, dut, prefix: str, clk) -> None:
+        self.clk = clk
+        self.m_data, self.m_control, self.m_write, self.m_full = _bus(
+            dut, prefix + "M_", ["Data", "Control", "Write", "Full"])
+        self.s_data, self.s_control, self.s_read, self.s_exists = _bus(
+            dut, prefix + "S_", ["Data", "Control", "Read", "Exists"])
+        self.m_write.value = 0
+        self.m_data.value = 0
+        self.m_control.value = 0
+        self.s_read.value = 0
+        self.words_put = 0
+        self.words_got = 0
+
+    async def put(self, words: Iterable[FslWord | tuple[int, int] | int]) -> None:
+        """Write `words` in order, waiting while the link is full; returns at the
+        falling edge after the rising edge that took the last word."""
+        queue = deque(as_word(w) for w in words)
+        driven = False
+        while queue or driven:
+            await FallingEdge(self.clk)
+            if driven:                      # the word driven last cycle moved at the edge
+                queue.popleft()
+                self.words_put += 1
+                driven = False
+            if queue and not _flag(self.m_full, 1):
+                self.m_data.value = queue[0].data
+                self.m_control.value = queue[0].control
+                self.m_write.value = 1
+                driven = True
+            else:
+                self.m_write.value = 0
+
+    async def get(self, n: int | None = None) -> tuple[list[FslWord], float]:
+        """Read `n` words, or (n None) up to and including the next word with control
+        = 1, waiting while the link is empty. Returns the words and the time (ns, a
+        falling edge) at which the first of them was there to be read."""
+        words: list[FslWord] = []
+        t_first: float | None = None
+        pending: tuple[int, int] | None = None
+        while True:
+            await FallingEdge(self.clk)
+            now = get_sim_time(unit="ns")
+            if pending is not None:         # popped at the rising edge just past
+                words.append(FslWord(pending[0], pending[1], now))
+                self.words_got += 1
+                pending = None
+                if (n is not None and len(words) == n) or (n is None and words[-1].control):
+                    self.s_read.value = 0
+                    assert t_first is not None
+                    return words, t_first
+            if _flag(self.s_exists, 0):
+                if t_first is None:
+                    t_first = now
+                pending = (int(self.s_data.value), int(self.s_control.value))
+                self.s_read.value = 1
+            else:
+                self.s_read.value = 0

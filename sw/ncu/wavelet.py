@@ -52,6 +52,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -356,9 +357,13 @@ def split_coefficients(words: np.ndarray, n: int, levels: int) -> list[np.ndarra
 
 
 # ============================================================================ channels
+#: one window of integer samples, levels, mode -> the de-noised integer samples
+FrameFn = Callable[[np.ndarray, int, str], np.ndarray]
+
+
 def denoise_signal(x, levels: int, *, mode: str = "soft", model: str = "float",
                    window: int = 75, full_scale: float | None = None,
-                   data_width: int = 16) -> np.ndarray:
+                   data_width: int = 16, kernel: FrameFn | None = None) -> np.ndarray:
     """A whole channel in non-overlapping windows of `window` samples (thesis §3.4.5);
     model 'fixed' scales by full_scale to data_width-bit integers, runs the bit-true
     model and scales back.
@@ -369,7 +374,9 @@ def denoise_signal(x, levels: int, *, mode: str = "soft", model: str = "float",
     by half-sample symmetric reflection (repeated if needed, numpy 'symmetric' padding:
     what the transform does at a window edge anyway), de-noised as a full window, and
     its first n samples are kept, so every sample is de-noised the same way and the
-    result has the length of x.
+    result has the length of x. `kernel(x_int, levels, mode)` de-noises one window of
+    integers for model 'fixed' (default: denoise_fixed; the hardware run passes the
+    dwt_db5_pipeline core).
     """
     x = np.asarray(x, dtype=np.float64)
     if model not in ("float", "fixed"):
@@ -390,7 +397,10 @@ def denoise_signal(x, levels: int, *, mode: str = "soft", model: str = "float",
             y = denoise_reference(seg, levels, mode)
         else:
             xi = np.clip(np.round(seg * scale), lo, hi).astype(np.int64)
-            yi, _ = denoise_fixed(xi, levels, mode, data_width=data_width, window=window)
+            if kernel is None:
+                yi, _ = denoise_fixed(xi, levels, mode, data_width=data_width, window=window)
+            else:
+                yi = kernel(xi, levels, mode)
             y = yi / scale
         out[start:start + n] = y[:n]
     return out

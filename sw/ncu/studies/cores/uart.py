@@ -1,21 +1,7 @@
 """OPB UART with deep FIFOs (hdl/opb_uart_buffered.v): area, measured latencies, and the
 TX FIFO depth a 75 Hz navigation record needs at 115200 baud 8N1 (thesis table 3.1).
 
-The navigation record (one per epoch, big-endian as MicroBlaze, 60 bytes):
-
-    offset size field
-     0      2   sync 0xA5 0x5A
-     2      1   message id
-     3      1   payload length (52)
-     4      8   t        GPS time of week, s (float64)
-    12      8   lat      geodetic latitude, rad (float64: 1e-9 rad ~ 6 mm)
-    20      8   lon      longitude, rad (float64)
-    28      4   h        ellipsoidal height, m (float32)
-    32     12   vE vN vU velocity in the ENU navigation frame, m/s (float32 x 3)
-    44     12   roll pitch heading, rad (float32 x 3)
-    56      2   status   GNSS used / outage / filter mode bits (uint16)
-    58      2   Fletcher-16 checksum of bytes 2..57
-
+The navigation record (one per epoch, ncu.navrecord, docs/design.md §4.5) is 60 bytes.
 At 75 Hz that is 4,500 bytes/s, 39% of the 11,520 bytes/s an 8N1 line at 115200 baud
 carries (153.6 bytes per epoch), so the line keeps up and each record has left the FIFO
 long before the next (it takes 60/153.6 = 0.39 of an epoch). The processor never waits
@@ -29,13 +15,10 @@ room, and costs the same one RAMB16 as 64 (block RAM from 33 bytes up).
 from __future__ import annotations
 
 import math
-import struct
 
+from ncu.navrecord import NAV_RECORD_BYTES, NAV_RECORD_FORMAT  # noqa: F401 (re-exported)
 from ncu.studies.area import AreaConfig
 
-#: binary record layout (struct format, big-endian): see the module docstring
-NAV_RECORD_FORMAT = ">2sBBdddf3f3fHH"
-NAV_RECORD_BYTES = struct.calcsize(NAV_RECORD_FORMAT)
 #: an ASCII record of the same fields, at the resolution of the binary one
 ASCII_RECORD = ("$NCUNAV,345600.000,0.7853981634,-1.2915436465,12345.678,"
                 "-12.345,23.456,-0.123,0.01234,-0.02345,3.14159,00FF*5A\r\n")
