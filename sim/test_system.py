@@ -31,9 +31,9 @@ from dataclasses import replace
 from pathlib import Path
 
 import cocotb
-from cocotb.task import bridge, resume
 import numpy as np
 import pytest
+from cocotb.task import bridge, resume
 from cocotb.triggers import ClockCycles, FallingEdge, Timer
 from cocotb.utils import get_sim_time
 from cocotbext.uart import UartSink
@@ -60,21 +60,25 @@ class TB(Bench):
         self.base = harness.param("C_UART_BASEADDR", 0x4060_0000)
         self.tx_depth = harness.param("C_UART_TX_FIFO_DEPTH", 256)
         self.window = harness.param("C_DWT_WINDOW", 75)
-        super().__init__(dut, dut.Clk, round(1e12 / self.clk_hz), start_clock=False,
-                         clock_impl="gpi")
+        super().__init__(
+            dut, dut.Clk, round(1e12 / self.clk_hz), start_clock=False, clock_impl="gpi"
+        )
         assert len(dut.FSL0_M_Data) == 32 and len(dut.OPB_ABus) == 32
         dut.Rst.value = 1
         dut.RX.value = 1
         self.mi = FslPort(dut, "FSL0_", dut.Clk)
         self.dw = FslPort(dut, "FSL1_", dut.Clk)
         self.opb = OpbMaster(dut, dut.Clk)
-        self.mon = OpbMonitor(dut, dut.Clk, claims=lambda a: self.base <= a <= self.base
-                              + 0xFFFF, reset=dut.Rst)
+        self.mon = OpbMonitor(
+            dut, dut.Clk, claims=lambda a: self.base <= a <= self.base + 0xFFFF, reset=dut.Rst
+        )
         self.sink = UartSink(dut.TX, baud=self.baud, bits=8)
-        self.sink.log.setLevel("WARNING")      # one line per byte otherwise
+        self.sink.log.setLevel("WARNING")  # one line per byte otherwise
         self.byte_cycles = 10 * self.clk_hz // self.baud
-        self.acc = {k: {"frames": 0, "cycles": 0, "put": 0, "compute": 0, "get": 0,
-                        "max": 0} for k in ("matinv", "dwt")}
+        self.acc = {
+            k: {"frames": 0, "cycles": 0, "put": 0, "compute": 0, "get": 0, "max": 0}
+            for k in ("matinv", "dwt")
+        }
         self.opb_acc = {"transfers": 0, "cycles": 0, "writes": 0, "reads": 0}
         self.uart_acc = {"bytes": 0, "records": 0, "wait_cycles": 0}
         self.t_first_byte: float | None = None
@@ -98,8 +102,9 @@ class TB(Bench):
         await FallingEdge(self.dut.Clk)
 
     # -------------------------------------------------------------- the processor's calls
-    async def _frame(self, key: str, port: FslPort, words: list[tuple[int, int]]
-                     ) -> list[tuple[int, int]]:
+    async def _frame(
+        self, key: str, port: FslPort, words: list[tuple[int, int]]
+    ) -> list[tuple[int, int]]:
         t0 = self.now()
         await port.put(words)
         t1 = self.now()
@@ -116,8 +121,7 @@ class TB(Bench):
 
     async def matinv(self, words: list[int]) -> tuple[list[int], int]:
         assert len(words) == 36
-        out = await self._frame("matinv", self.mi, [(w, int(i == 0)) for i, w in
-                                                     enumerate(words)])
+        out = await self._frame("matinv", self.mi, [(w, int(i == 0)) for i, w in enumerate(words)])
         assert len(out) == 37 and [c for _, c in out] == [0] * 36 + [1], out
         return [d for d, _ in out[:36]], out[36][0]
 
@@ -166,21 +170,31 @@ class TB(Bench):
         from the first byte written to the last one decoded."""
         got = bytearray()
         while len(got) < n_bytes:
-            await Timer(self.byte_cycles * self.period_ps * max(1, min(64, n_bytes - len(got))),
-                        "ps")
+            await Timer(
+                self.byte_cycles * self.period_ps * max(1, min(64, n_bytes - len(got))), "ps"
+            )
             got.extend(self.sink.read_nowait())
         line = 0 if self.t_first_byte is None else self.cyc(self.t_first_byte, self.now())
         return bytes(got), line
 
     def accounting(self, epochs: int, t_start: float, line_cycles: int) -> dict:
-        return {"clock_hz": self.clk_hz, "epochs": epochs,
-                "cycles": self.cyc(t_start, self.now()),
-                "matinv": dict(self.acc["matinv"]), "dwt": dict(self.acc["dwt"]),
-                "opb": dict(self.opb_acc),
-                "uart": dict(self.uart_acc, baud=self.baud, line_cycles=line_cycles,
-                             byte_cycles=self.byte_cycles),
-                "fsl_words": {"FSL0_put": self.mi.words_put, "FSL0_get": self.mi.words_got,
-                              "FSL1_put": self.dw.words_put, "FSL1_get": self.dw.words_got}}
+        return {
+            "clock_hz": self.clk_hz,
+            "epochs": epochs,
+            "cycles": self.cyc(t_start, self.now()),
+            "matinv": dict(self.acc["matinv"]),
+            "dwt": dict(self.acc["dwt"]),
+            "opb": dict(self.opb_acc),
+            "uart": dict(
+                self.uart_acc, baud=self.baud, line_cycles=line_cycles, byte_cycles=self.byte_cycles
+            ),
+            "fsl_words": {
+                "FSL0_put": self.mi.words_put,
+                "FSL0_get": self.mi.words_got,
+                "FSL1_put": self.dw.words_put,
+                "FSL1_get": self.dw.words_got,
+            },
+        }
 
     def check_links(self) -> None:
         assert int(self.dut.FSL_Overflow.value) == 0, "an FSL link overflowed"
@@ -221,12 +235,15 @@ async def system_smoke(dut) -> None:
     assert inv == linalg.to_words(ref) and status == ref_status
     for levels in (3, 5):
         x = rng.integers(-3000, 3000, tb.window)
-        out, status = await tb.dwt(wavelet.frame_header(levels, "soft", 7),
-                                   [int(v) & 0xFFFFFFFF for v in x])
-        assert list(zip(out, [0] * len(out), strict=True)) + [(status, 1)] == \
-            wavelet.core_frame(wavelet.frame_header(levels, "soft", 7), x)
-    rec = navrecord.encode(navrecord.NavRecord(1.5, 0.77, -1.29, 100.0, (1.0, 2.0, 3.0),
-                                               (0.1, -0.2, 3.0), 5))
+        out, status = await tb.dwt(
+            wavelet.frame_header(levels, "soft", 7), [int(v) & 0xFFFFFFFF for v in x]
+        )
+        assert list(zip(out, [0] * len(out), strict=True)) + [(status, 1)] == wavelet.core_frame(
+            wavelet.frame_header(levels, "soft", 7), x
+        )
+    rec = navrecord.encode(
+        navrecord.NavRecord(1.5, 0.77, -1.29, 100.0, (1.0, 2.0, 3.0), (0.1, -0.2, 3.0), 5)
+    )
     await tb.write_record(rec)
     got, _ = await tb.within(tb.drain(len(rec)), 100 * tb.byte_cycles)
     assert got == rec and navrecord.decode(got).status == 5
@@ -252,7 +269,7 @@ async def hil_navigation(dut) -> None:
     decoded = navrecord.split_stream(got)
     assert decoded == run.records, "records decoded from TX differ from the ones written"
     for d in decoded:
-        navrecord.decode(d)        # sync, length and checksum
+        navrecord.decode(d)  # sync, length and checksum
     tb.check_links()
     cycles = tb.accounting(len(run.result.t), t_start, line)
     cycles["wall_s"] = time.perf_counter() - wall
@@ -266,8 +283,12 @@ async def hil_navigation(dut) -> None:
 
 # ============================================================================ pytest
 def test_system_smoke() -> None:
-    harness.run(core=CORE, module="test_system", testcase="system_smoke",
-                parameters={"C_UART_CLK_FREQ": hil.CLK_HZ, "C_UART_BAUDRATE": hil.CLK_HZ // 64})
+    harness.run(
+        core=CORE,
+        module="test_system",
+        testcase="system_smoke",
+        parameters={"C_UART_CLK_FREQ": hil.CLK_HZ, "C_UART_BAUDRATE": hil.CLK_HZ // 64},
+    )
 
 
 def _hil(job: hil.HilJob, name: str) -> dict:
@@ -280,13 +301,19 @@ def _hil(job: hil.HilJob, name: str) -> dict:
     diffs = hil.compare(run.result, sw)
     assert not diffs, "hardware run differs from the software run: " + "; ".join(diffs)
     assert run.inverses.get("frames", 0) > 0 and run.denoised.get("frames", 0) > 0
-    assert cycles["records_decoded"] == len(run.result.t) // job.record_every + \
-        (len(run.result.t) % job.record_every > 0)
+    assert cycles["records_decoded"] == len(run.result.t) // job.record_every + (
+        len(run.result.t) % job.record_every > 0
+    )
     assert cycles["matinv"]["frames"] == run.inverses["frames"]
     assert cycles["dwt"]["frames"] == run.denoised["frames"]
     cycles["test_wall_s"] = hw_s
-    cycles["job"] = {"data": job.ds.name, "outages": job.outages, "gnss_rate": job.gnss_rate,
-                     "record_every": job.record_every, "denoise": job.cfg.denoise is not None}
+    cycles["job"] = {
+        "data": job.ds.name,
+        "outages": job.outages,
+        "gnss_rate": job.gnss_rate,
+        "record_every": job.record_every,
+        "denoise": job.cfg.denoise is not None,
+    }
     out = harness.ROOT / "build" / "system"
     out.mkdir(parents=True, exist_ok=True)
     (out / f"{name}.json").write_text(json.dumps(cycles, indent=1) + "\n")
@@ -327,6 +354,12 @@ def test_hil_kingston() -> None:
     from ncu import simulate
     from ncu.nav import NavConfig
 
-    job = hil.HilJob(simulate.SCENARIOS["kingston"](), _denoise_cfg(NavConfig()),
-                     list(simulate.SCENARIO_OUTAGES["kingston"]), None, 1, "kingston")
+    job = hil.HilJob(
+        simulate.SCENARIOS["kingston"](),
+        _denoise_cfg(NavConfig()),
+        list(simulate.SCENARIO_OUTAGES["kingston"]),
+        None,
+        1,
+        "kingston",
+    )
     _hil(job, "hil_kingston")

@@ -44,7 +44,6 @@ from ncu.nav.result import NavResult
 from ncu.records import Dataset, GnssData, ImuData, Truth
 from ncu.wavelet import denoise_signal, frame_header
 
-
 #: ncu_top's clock in the bench (the thesis' system clock)
 CLK_HZ = 50_000_000
 
@@ -101,8 +100,9 @@ def inverse_fn(proc: Processor, log: dict[str, int]) -> Callable[..., np.ndarray
     return inverse
 
 
-def denoiser_fn(proc: Processor, log: dict[str, int]
-                ) -> Callable[[np.ndarray, np.ndarray, Denoise], tuple[np.ndarray, np.ndarray]]:
+def denoiser_fn(
+    proc: Processor, log: dict[str, int]
+) -> Callable[[np.ndarray, np.ndarray, Denoise], tuple[np.ndarray, np.ndarray]]:
     """The navigator's `denoiser`: ncu.nav.denoise_imu with every window of every
     de-noised channel through dwt_db5_pipeline (tag = channel index)."""
 
@@ -114,20 +114,28 @@ def denoiser_fn(proc: Processor, log: dict[str, int]
                 continue
 
             def kernel(xi: np.ndarray, lv: int, mode: str, tag: int = i) -> np.ndarray:
-                out, status = proc.dwt(frame_header(lv, mode, tag),
-                                       [int(v) & 0xFFFFFFFF for v in xi])
+                out, status = proc.dwt(
+                    frame_header(lv, mode, tag), [int(v) & 0xFFFFFFFF for v in xi]
+                )
                 log["frames"] = log.get("frames", 0) + 1
                 if status & 0x10000:
                     log["saturated"] = log.get("saturated", 0) + 1
-                assert (status >> 8) & 0xFF == tag and not status & 0x60000, \
-                    f"dwt status 0x{status:08x} for channel {name}"
+                assert (status >> 8) & 0xFF == tag and not status & 0x60000, (
+                    f"dwt status 0x{status:08x} for channel {CHANNELS[tag]}"
+                )
                 words = np.array(out, dtype=np.int64)
                 return np.where(words >= 1 << 31, words - (1 << 32), words)
 
             arr, fs = (w, cfg.gyro_full_scale) if i < 3 else (f, cfg.accel_full_scale)
-            arr[:, i % 3] = denoise_signal(arr[:, i % 3], levels, mode=cfg.mode,
-                                           model="fixed", window=cfg.window, full_scale=fs,
-                                           kernel=kernel)
+            arr[:, i % 3] = denoise_signal(
+                arr[:, i % 3],
+                levels,
+                mode=cfg.mode,
+                model="fixed",
+                window=cfg.window,
+                full_scale=fs,
+                kernel=kernel,
+            )
         return w, f
 
     return denoise
@@ -146,9 +154,15 @@ def record_of(nav: Navigator, row: tuple, gnss_used_before: int) -> navrecord.Na
         status |= navrecord.STATUS_OUTAGE
     if nav.aligned:
         status |= navrecord.STATUS_ALIGNED
-    return navrecord.NavRecord(float(row[0]), float(row[1]), float(row[2]), float(row[3]),
-                               (float(row[4]), float(row[5]), float(row[6])),
-                               (roll, pitch, heading), status)
+    return navrecord.NavRecord(
+        float(row[0]),
+        float(row[1]),
+        float(row[2]),
+        float(row[3]),
+        (float(row[4]), float(row[5]), float(row[6])),
+        (roll, pitch, heading),
+        status,
+    )
 
 
 # ------------------------------------------------------------------------ the program
@@ -168,8 +182,14 @@ def navigate(job: HilJob, proc: Processor) -> HilRun:
     `record_every` epochs written to the UART as the epoch is computed."""
     inv_log: dict[str, int] = {}
     dwt_log: dict[str, int] = {}
-    nav = Navigator(job.ds, hw_config(job.cfg), job.outages, job.gnss_rate,
-                    inverse=inverse_fn(proc, inv_log), denoiser=denoiser_fn(proc, dwt_log))
+    nav = Navigator(
+        job.ds,
+        hw_config(job.cfg),
+        job.outages,
+        job.gnss_rate,
+        inverse=inverse_fn(proc, inv_log),
+        denoiser=denoiser_fn(proc, dwt_log),
+    )
     tl = nav.inp.tl
     records: list[bytes] = []
     emitted = 0
@@ -192,8 +212,22 @@ def software_run(job: HilJob) -> NavResult:
     return Navigator(job.ds, hw_config(job.cfg), job.outages, job.gnss_rate).run_until().result()
 
 
-SOLUTION_FIELDS = ("t", "lat", "lon", "h", "v", "rpy", "ant_lat", "ant_lon", "ant_h",
-                   "gyro_bias", "accel_bias", "state_sd", "imu_w", "imu_f")
+SOLUTION_FIELDS = (
+    "t",
+    "lat",
+    "lon",
+    "h",
+    "v",
+    "rpy",
+    "ant_lat",
+    "ant_lon",
+    "ant_h",
+    "gyro_bias",
+    "accel_bias",
+    "state_sd",
+    "imu_w",
+    "imu_f",
+)
 
 
 def compare(hw: NavResult, sw: NavResult) -> list[str]:
@@ -224,15 +258,20 @@ def segment(ds: Dataset, start: float, length: float) -> Dataset:
     mi = (ds.imu.t >= t0) & (ds.imu.t <= t1)
     mg = (ds.gnss.t >= t0) & (ds.gnss.t <= t1)
     g = ds.gnss
-    gnss = GnssData(*(getattr(g, k)[mg] for k in
-                      ("t", "lat", "lon", "h", "v", "sd_pos", "sd_vel", "quality")))
+    gnss = GnssData(
+        *(getattr(g, k)[mg] for k in ("t", "lat", "lon", "h", "v", "sd_pos", "sd_vel", "quality"))
+    )
     truth = ds.truth
     if truth is not None:
         mt = (truth.t >= t0) & (truth.t <= t1)
         truth = Truth(*(getattr(truth, k)[mt] for k in truth.__dataclass_fields__))
-    return replace(ds, name=f"{ds.name} [{start:g}+{length:g} s]",
-                   imu=ImuData(ds.imu.t[mi], ds.imu.w[mi], ds.imu.f[mi]), gnss=gnss,
-                   truth=truth)
+    return replace(
+        ds,
+        name=f"{ds.name} [{start:g}+{length:g} s]",
+        imu=ImuData(ds.imu.t[mi], ds.imu.w[mi], ds.imu.f[mi]),
+        gnss=gnss,
+        truth=truth,
+    )
 
 
 # ------------------------------------------------------------------------ through the bench
@@ -242,9 +281,11 @@ def checkout() -> Path:
     for base in (Path(__file__).resolve().parents[2], Path.cwd()):
         if (base / "sim" / "harness.py").exists() and (base / "hdl" / "ncu_top.core").exists():
             return base
-    raise UserError("--hw runs the cocotb bench sim/test_system.py on hdl/ncu_top.v: it "
-                    "needs the repository checkout (run it from a clone: make setup, then "
-                    ".venv/bin/ncu nav --hw ...)")
+    raise UserError(
+        "--hw runs the cocotb bench sim/test_system.py on hdl/ncu_top.v: it "
+        "needs the repository checkout (run it from a clone: make setup, then "
+        ".venv/bin/ncu nav --hw ...)"
+    )
 
 
 def bench_parameters(job: HilJob) -> dict[str, int]:
@@ -266,12 +307,17 @@ def run_hw(job: HilJob) -> tuple[HilRun, dict]:
         job_path, out_path = Path(tmp) / "job.pkl", Path(tmp) / "run.pkl"
         job_path.write_bytes(pickle.dumps(job))
         outside_pytest = "PYTEST_CURRENT_TEST" not in os.environ
-        if outside_pytest:            # the harness names the run's folder after it
+        if outside_pytest:  # the harness names the run's folder after it
             os.environ["PYTEST_CURRENT_TEST"] = "ncu_nav_hw"
         try:
-            harness.run(core="ncu_top", target="sim", module="test_system",
-                        testcase="hil_navigation", parameters=bench_parameters(job),
-                        extra_env={"NCU_HIL_JOB": str(job_path), "NCU_HIL_OUT": str(out_path)})
+            harness.run(
+                core="ncu_top",
+                target="sim",
+                module="test_system",
+                testcase="hil_navigation",
+                parameters=bench_parameters(job),
+                extra_env={"NCU_HIL_JOB": str(job_path), "NCU_HIL_OUT": str(out_path)},
+            )
         finally:
             if outside_pytest:
                 os.environ.pop("PYTEST_CURRENT_TEST", None)
@@ -281,23 +327,31 @@ def run_hw(job: HilJob) -> tuple[HilRun, dict]:
 
 def format_cycles(c: dict) -> str:
     """The cycle accounting of a hardware run as text."""
-    lines = [f"hardware in the loop: {c['cycles']:,} simulated cycles at "
-             f"{c['clock_hz'] / 1e6:g} MHz ({c['epochs']:,} IMU epochs, "
-             f"{c['cycles'] / max(c['epochs'], 1):,.0f} per epoch)"]
+    lines = [
+        f"hardware in the loop: {c['cycles']:,} simulated cycles at "
+        f"{c['clock_hz'] / 1e6:g} MHz ({c['epochs']:,} IMU epochs, "
+        f"{c['cycles'] / max(c['epochs'], 1):,.0f} per epoch)"
+    ]
     for key, title in (("matinv", "matinv6x6 (FSL0)"), ("dwt", "dwt_db5_pipeline (FSL1)")):
         d = c[key]
         if not d["frames"]:
             lines.append(f"  {title}: no frames")
             continue
-        lines.append(f"  {title}: {d['frames']:,} frames, {d['cycles']:,} cycles "
-                     f"(put {d['put']:,}, compute {d['compute']:,}, get {d['get']:,}); per "
-                     f"frame {d['cycles'] / d['frames']:,.1f}, "
-                     f"{CLK_HZ / (d['cycles'] / d['frames']):,.0f} frames/s at 50 MHz")
+        lines.append(
+            f"  {title}: {d['frames']:,} frames, {d['cycles']:,} cycles "
+            f"(put {d['put']:,}, compute {d['compute']:,}, get {d['get']:,}); per "
+            f"frame {d['cycles'] / d['frames']:,.1f}, "
+            f"{CLK_HZ / (d['cycles'] / d['frames']):,.0f} frames/s at 50 MHz"
+        )
     o, u = c["opb"], c["uart"]
-    lines.append(f"  OPB: {o['transfers']:,} transfers, {o['cycles']:,} cycles "
-                 f"({o['writes']:,} TX writes, {o['reads']:,} status reads)")
-    lines.append(f"  UART: {u['bytes']:,} bytes in {u['records']:,} records, line "
-                 f"{u['line_cycles']:,} cycles ({u['line_cycles'] / max(u['bytes'], 1):.1f} "
-                 f"per byte at {u['baud']:,} baud), processor waited {u['wait_cycles']:,} "
-                 "cycles for FIFO room")
+    lines.append(
+        f"  OPB: {o['transfers']:,} transfers, {o['cycles']:,} cycles "
+        f"({o['writes']:,} TX writes, {o['reads']:,} status reads)"
+    )
+    lines.append(
+        f"  UART: {u['bytes']:,} bytes in {u['records']:,} records, line "
+        f"{u['line_cycles']:,} cycles ({u['line_cycles'] / max(u['bytes'], 1):.1f} "
+        f"per byte at {u['baud']:,} baud), processor waited {u['wait_cycles']:,} "
+        "cycles for FIFO room"
+    )
     return "\n".join(lines)

@@ -29,12 +29,12 @@ NAV_RECORD_FORMAT = ">2sBBdddf3f3fHH"
 NAV_RECORD_BYTES = struct.calcsize(NAV_RECORD_FORMAT)
 SYNC = b"\xa5\x5a"
 MSG_NAV = 0x01
-PAYLOAD_BYTES = NAV_RECORD_BYTES - 8        # t .. status: 52
+PAYLOAD_BYTES = NAV_RECORD_BYTES - 8  # t .. status: 52
 
 #: status bits
-STATUS_GNSS = 0x0001          # a GNSS update was used since the previous record
-STATUS_OUTAGE = 0x0002        # the epoch lies in a GNSS outage
-STATUS_ALIGNED = 0x0004       # heading aligned
+STATUS_GNSS = 0x0001  # a GNSS update was used since the previous record
+STATUS_OUTAGE = 0x0002  # the epoch lies in a GNSS outage
+STATUS_ALIGNED = 0x0004  # heading aligned
 
 
 def fletcher16(data: bytes) -> int:
@@ -62,8 +62,19 @@ class NavRecord:
 
 def encode(rec: NavRecord) -> bytes:
     """The 60 bytes of `rec`, checksum included."""
-    body = struct.pack(NAV_RECORD_FORMAT[:-1], SYNC, MSG_NAV, PAYLOAD_BYTES, rec.t, rec.lat,
-                       rec.lon, rec.h, *rec.v, *rec.rpy, rec.status & 0xFFFF)
+    body = struct.pack(
+        NAV_RECORD_FORMAT[:-1],
+        SYNC,
+        MSG_NAV,
+        PAYLOAD_BYTES,
+        rec.t,
+        rec.lat,
+        rec.lon,
+        rec.h,
+        *rec.v,
+        *rec.rpy,
+        rec.status & 0xFFFF,
+    )
     return body + struct.pack(">H", fletcher16(body[2:]))
 
 
@@ -73,10 +84,10 @@ def decode(data: bytes) -> NavRecord:
     if len(data) != NAV_RECORD_BYTES:
         raise ValueError(f"a navigation record has {NAV_RECORD_BYTES} bytes, got {len(data)}")
     sync, msg, length, t, lat, lon, h, ve, vn, vu, r, p, y, status, check = struct.unpack(
-        NAV_RECORD_FORMAT, data)
+        NAV_RECORD_FORMAT, data
+    )
     if sync != SYNC or msg != MSG_NAV or length != PAYLOAD_BYTES:
-        raise ValueError(f"not a navigation record: sync {sync.hex()}, id {msg}, "
-                         f"length {length}")
+        raise ValueError(f"not a navigation record: sync {sync.hex()}, id {msg}, length {length}")
     if check != fletcher16(data[2:-2]):
         raise ValueError(f"checksum 0x{check:04x}, computed 0x{fletcher16(data[2:-2]):04x}")
     return NavRecord(t, lat, lon, h, (ve, vn, vu), (r, p, y), status)
@@ -87,7 +98,7 @@ def split_stream(data: bytes) -> list[bytes]:
     sync bytes); ValueError where a record does not start where the previous ended."""
     out = []
     for i in range(0, len(data) - len(data) % NAV_RECORD_BYTES, NAV_RECORD_BYTES):
-        chunk = data[i:i + NAV_RECORD_BYTES]
+        chunk = data[i : i + NAV_RECORD_BYTES]
         if chunk[:2] != SYNC:
             raise ValueError(f"byte {i}: no sync bytes ({chunk[:2].hex()})")
         out.append(chunk)
