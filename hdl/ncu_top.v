@@ -1,5 +1,5 @@
 // The navigation computing unit as an EDK system wires it around a processor
-// (docs/design.md §4.4): the 6x6 inverse (matinv6x6) and the wavelet de-noiser
+// (docs/design.md §4.5): the 6x6 inverse (matinv6x6) and the wavelet de-noiser
 // (dwt_db5_pipeline), each between two fsl_if links, and the buffered UART
 // (opb_uart_buffered) on the OPB. The processor is outside: its FSL ports and the OPB
 // are the ports of this module.

@@ -1,4 +1,4 @@
-"""Hardware in the loop (docs/design.md §4.4): the navigator running as the NCU's
+"""Hardware in the loop (docs/design.md §4.5): the navigator running as the NCU's
 processor, with ncu_top's cores in place of their bit-true models.
 
 The processor's program (`navigate`) is plain blocking Python; it reaches the hardware

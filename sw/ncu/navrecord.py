@@ -1,5 +1,5 @@
 """The navigation record: one binary message per navigation epoch, sent by the NCU on
-its UART (docs/design.md §4.5). Big-endian (as MicroBlaze stores words), 60 bytes:
+its UART (docs/design.md §4.6). Big-endian (as MicroBlaze stores words), 60 bytes:
 
     offset size field
      0      2   sync 0xA5 0x5A

@@ -5,7 +5,7 @@ from __future__ import annotations
 import datetime
 
 from ncu.paths import build_dir
-from ncu.studies import area, latency
+from ncu.studies import area, budget, latency
 from ncu.studies.tables import table
 
 AREA_COLUMNS = [("configuration", "name"), ("family", "family"), ("LUTs", "luts"),
@@ -24,7 +24,8 @@ def main(args) -> int:
              "are exact simulation counts; area is Yosys 0.23 `synth_xilinx -flatten` (no "
              "place and route), counted as in ncu/studies/area.py.",
              "# Latency", *latency.sections(markdown=True),
-             "# Area", table([h for h, _ in AREA_COLUMNS], area_rows(results), markdown=True)]
+             "# Area", table([h for h, _ in AREA_COLUMNS], area_rows(results), markdown=True),
+             "# Per-epoch budget (ncu_top, hardware in the loop)", *budget.sections()]
     out = build_dir() / "report.md"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n\n".join(parts) + "\n")

@@ -1,7 +1,7 @@
 """OPB UART with deep FIFOs (hdl/opb_uart_buffered.v): area, measured latencies, and the
 TX FIFO depth a 75 Hz navigation record needs at 115200 baud 8N1 (thesis table 3.1).
 
-The navigation record (one per epoch, ncu.navrecord, docs/design.md §4.5) is 60 bytes.
+The navigation record (one per epoch, ncu.navrecord, docs/design.md §4.6) is 60 bytes.
 At 75 Hz that is 4,500 bytes/s, 39% of the 11,520 bytes/s an 8N1 line at 115200 baud
 carries (153.6 bytes per epoch), so the line keeps up and each record has left the FIFO
 long before the next (it takes 60/153.6 = 0.39 of an epoch). The processor never waits
