@@ -129,8 +129,12 @@ def _nav(args: argparse.Namespace) -> int:
         raise UserError("--gnss-rate must be positive")
     cfg = replace(_config(args), smooth=args.smooth)
     progress = args.progress or sys.stderr.isatty()
+    cycles = None
     try:
-        res = nav.run(ds, cfg, outages, gnss_rate=args.gnss_rate, progress=progress)
+        if args.hw:
+            res, cycles = _nav_hw(args, ds, cfg, outages)
+        else:
+            res = nav.run(ds, cfg, outages, gnss_rate=args.gnss_rate, progress=progress)
     except ValueError as err:
         raise UserError(f"{ds.name}: {err}") from None
     summary = nav.summarize(res, ds, outages)
@@ -153,8 +157,31 @@ def _nav(args: argparse.Namespace) -> int:
         files += summary["figures"]
     (out / "summary.json").write_text(json.dumps(summary, indent=1) + "\n")
     print(nav.format_summary(summary))
+    if cycles is not None:
+        from ncu import hil
+
+        print(hil.format_cycles(cycles))
     print(f"wrote {out}/summary.json, " + ", ".join(files))
     return 0 if np.isfinite(res.lat).all() else 1
+
+
+def _nav_hw(args: argparse.Namespace, ds, cfg, outages):
+    """--hw: the run with ncu_top's cores in the loop (ncu.hil, sim/test_system.py),
+    the filter in binary32 and the fixed-point de-noiser as the cores compute."""
+    from ncu import hil
+
+    if args.smooth or args.compare_precision:
+        raise UserError("--hw: --smooth and --compare-precision are software-only")
+    if args.hw_record_every < 1:
+        raise UserError("--hw-record-every: at least 1")
+    hw_cfg = hil.hw_config(cfg)
+    if hw_cfg != cfg:
+        print("--hw: the cores compute in binary32 with the fixed-point de-noiser: "
+              "precision float32" + (", --denoise-model fixed" if cfg.denoise else ""),
+              file=sys.stderr)
+    run, cycles = hil.run_hw(hil.HilJob(ds, hw_cfg, list(outages), args.gnss_rate,
+                                        args.hw_record_every, ds.name))
+    return run.result, cycles
 
 
 def _eval(args: argparse.Namespace) -> int:
@@ -300,6 +327,12 @@ def register(sub) -> None:
     p.add_argument("--no-plots", action="store_true")
     p.add_argument("--progress", action="store_true",
                    help="progress bar on stderr (default: only on a terminal)")
+    p.add_argument("--hw", action="store_true",
+                   help="hardware in the loop: the run on hdl/ncu_top.v in the cocotb bench "
+                   "(needs the repository checkout), prints the cycle accounting")
+    p.add_argument("--hw-record-every", type=int, default=1, metavar="N",
+                   help="--hw: a navigation record on the UART every N IMU epochs (1: every "
+                   "epoch; each takes 38,400 simulated clocks on the line)")
     p.set_defaults(func=_nav)
 
     p = sub.add_parser("eval", help="evaluation protocol: parameters from the first part, "

@@ -24,7 +24,6 @@ mechanization, by the thesis' table.
 from __future__ import annotations
 
 import json
-import re
 from pathlib import Path
 from typing import Any
 
@@ -34,10 +33,14 @@ from ncu.paths import build_dir, repo_root
 
 RATES_HZ = (75.0, 100.0)
 BASE_CLOCK_MHZ = 50.0
-THESIS_CONFIG = 2          # column of the §6 table: 0 SRAM, 1 SRAM + cache, 2 BRAM
-THESIS_ROWS = {"6x6 inversion": "inverse", "one 15-state KF iteration": "kf",
-               "3D mechanization": "mech", "DWT de-noise, 75 samples, 3 levels": "dwt3",
-               "DWT de-noise, 75 samples, 5 levels": "dwt5"}
+THESIS_CONFIG = 2  # column of the §6 table: 0 SRAM, 1 SRAM + cache, 2 BRAM
+THESIS_ROWS = {
+    "6x6 inversion": "inverse",
+    "one 15-state KF iteration": "kf",
+    "3D mechanization": "mech",
+    "DWT de-noise, 75 samples, 3 levels": "dwt3",
+    "DWT de-noise, 75 samples, 5 levels": "dwt5",
+}
 SYSTEM_TOPS = ("matinv6x6", "dwt_db5_pipeline", "opb_uart_buffered", "fsl_if")
 #: preferred hardware run: the thesis scenario, else the drive segment of make sim
 RUNS = ("hil_kingston", "hil_drive_segment")
@@ -47,8 +50,8 @@ def thesis_cycles(design: Path | None = None) -> dict[str, int]:
     """The MicroBlaze cycles per call of docs/design.md §6 (THESIS_CONFIG column)."""
     path = design or repo_root() / "docs" / "design.md"
     text = path.read_text()
-    sec = text[text.index("## 6."):]
-    sec = sec[:sec.index("\n## ", 5)]
+    sec = text[text.index("## 6.") :]
+    sec = sec[: sec.index("\n## ", 5)]
     out = {}
     for line in sec.splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
@@ -85,23 +88,27 @@ def fmax_mhz() -> tuple[float, str] | None:
     if not best:
         return None
     top = min(best, key=lambda k: best[k])
-    return best[top], top + ("" if len(best) == len(SYSTEM_TOPS) else
-                             f" (of {', '.join(sorted(best))} measured)")
+    return best[top], top + (
+        "" if len(best) == len(SYSTEM_TOPS) else f" (of {', '.join(sorted(best))} measured)"
+    )
 
 
 def epoch_work(acc: dict[str, Any], thesis: dict[str, int]) -> dict[str, float]:
     """Cycles of the worst epoch, by part, from a hardware run's accounting."""
     mi, dw, opb, uart = acc["matinv"], acc["dwt"], acc["opb"], acc["uart"]
     frames = len([v for v in THESIS_LEVELS.values() if v])
-    per = {k: {p: d[p] / d["frames"] for p in ("compute", "put", "get")}
-           for k, d in (("matinv", mi), ("dwt", dw))}
+    per = {
+        k: {p: d[p] / d["frames"] for p in ("compute", "put", "get")}
+        for k, d in (("matinv", mi), ("dwt", dw))
+    }
     record_opb = opb["cycles"] / max(uart["records"], 1)
     n3 = sum(1 for v in THESIS_LEVELS.values() if v == 3)
     n5 = sum(1 for v in THESIS_LEVELS.values() if v == 5)
     return {
         "hw_matinv": per["matinv"]["compute"],
         "hw_dwt": frames * per["dwt"]["compute"],
-        "fsl": per["matinv"]["put"] + per["matinv"]["get"]
+        "fsl": per["matinv"]["put"]
+        + per["matinv"]["get"]
         + frames * (per["dwt"]["put"] + per["dwt"]["get"]),
         "uart_opb": record_opb,
         "sw": thesis["kf"] - thesis["inverse"] + thesis["mech"],
@@ -118,29 +125,53 @@ def budget_rows(work: dict[str, float], clocks: list[tuple[str, float]]) -> list
             hw = work["hw_matinv"] + work["hw_dwt"]
             ncu = hw + work["fsl"] + work["uart_opb"] + work["sw"]
             mb = work["mb_inverse"] + work["mb_dwt"] + work["sw"]
-            rows.append([f"{rate:g} Hz", label, f"{epoch:,.0f}", f"{work['hw_matinv']:,.0f}",
-                         f"{work['hw_dwt']:,.0f}", f"{work['fsl']:,.0f}",
-                         f"{work['uart_opb']:,.0f}", f"{work['sw']:,.0f}",
-                         f"{100 * ncu / epoch:.1f}%", f"{work['mb_inverse']:,.0f}",
-                         f"{work['mb_dwt']:,.0f}", f"{100 * mb / epoch:.1f}%"])
+            rows.append(
+                [
+                    f"{rate:g} Hz",
+                    label,
+                    f"{epoch:,.0f}",
+                    f"{work['hw_matinv']:,.0f}",
+                    f"{work['hw_dwt']:,.0f}",
+                    f"{work['fsl']:,.0f}",
+                    f"{work['uart_opb']:,.0f}",
+                    f"{work['sw']:,.0f}",
+                    f"{100 * ncu / epoch:.1f}%",
+                    f"{work['mb_inverse']:,.0f}",
+                    f"{work['mb_dwt']:,.0f}",
+                    f"{100 * mb / epoch:.1f}%",
+                ]
+            )
     return rows
 
 
-BUDGET_COLUMNS = ["IMU rate", "clock", "cycles per epoch", "matinv6x6", "dwt (6 windows)",
-                  "FSL put/get", "UART (OPB writes)", "software on MicroBlaze",
-                  "NCU total", "thesis: 6x6 inverse on MicroBlaze",
-                  "thesis: 6 windows on MicroBlaze", "MicroBlaze only, total"]
+BUDGET_COLUMNS = [
+    "IMU rate",
+    "clock",
+    "cycles per epoch",
+    "matinv6x6",
+    "dwt (6 windows)",
+    "FSL put/get",
+    "UART (OPB writes)",
+    "software on MicroBlaze",
+    "NCU total",
+    "thesis: 6x6 inverse on MicroBlaze",
+    "thesis: 6 windows on MicroBlaze",
+    "MicroBlaze only, total",
+]
 
 
 def clocks() -> tuple[list[tuple[str, float]], str]:
     out = [(f"{BASE_CLOCK_MHZ:g} MHz", BASE_CLOCK_MHZ)]
     f = fmax_mhz()
     if f is None:
-        return out, ("Fmax: build/timing/ has no post-route results (`make timing`): the "
-                     "budget is at 50 MHz only.")
+        return out, (
+            "Fmax: build/timing/ has no post-route results (`make timing`): the "
+            "budget is at 50 MHz only."
+        )
     out.append((f"Fmax {f[0]:.1f} MHz", f[0]))
-    return out, (f"Fmax: {f[0]:.1f} MHz post-route (median of seeds, build/timing/), "
-                 f"limited by {f[1]}.")
+    return out, (
+        f"Fmax: {f[0]:.1f} MHz post-route (median of seeds, build/timing/), limited by {f[1]}."
+    )
 
 
 def figure(work: dict[str, float], clock_list: list[tuple[str, float]], path: Path) -> Path:
@@ -156,13 +187,15 @@ def figure(work: dict[str, float], clock_list: list[tuple[str, float]], path: Pa
         for label, mhz in clock_list:
             epoch = mhz * 1e6 / rate
             labels.append(f"{rate:g} Hz\n{label}")
-            ncu_parts.append([100 * work[k] / epoch for k in
-                              ("hw_matinv", "hw_dwt", "fsl", "uart_opb", "sw")])
+            ncu_parts.append(
+                [100 * work[k] / epoch for k in ("hw_matinv", "hw_dwt", "fsl", "uart_opb", "sw")]
+            )
             mb_parts.append([100 * work[k] / epoch for k in ("mb_inverse", "mb_dwt", "sw")])
     fig, ax = plt.subplots(figsize=(1.9 * len(labels) + 2, 4.5))
     x = range(len(labels))
     width = 0.38
-    names = ["matinv6x6", "dwt_db5_pipeline", "FSL put/get", "UART (OPB)", "software"]
+    names: list[str | None] = ["matinv6x6", "dwt_db5_pipeline", "FSL put/get", "UART (OPB)",
+                               "software"]
     colors = ["tab:blue", "tab:cyan", "tab:orange", "tab:green", "tab:gray"]
     bottom = [0.0] * len(labels)
     for j, (name, c) in enumerate(zip(names, colors, strict=True)):
@@ -170,12 +203,23 @@ def figure(work: dict[str, float], clock_list: list[tuple[str, float]], path: Pa
         ax.bar([i - width / 2 for i in x], vals, width, bottom=bottom, color=c, label=name)
         bottom = [b + v for b, v in zip(bottom, vals, strict=True)]
     bottom = [0.0] * len(labels)
-    for j, (name, c) in enumerate(zip(["6x6 inverse (MicroBlaze)", "DWT (MicroBlaze)",
-                                       None], ["tab:red", "tab:purple", "tab:gray"],
-                                      strict=True)):
+    for j, (name, c) in enumerate(
+        zip(
+            ["6x6 inverse (MicroBlaze)", "DWT (MicroBlaze)", None],
+            ["tab:red", "tab:purple", "tab:gray"],
+            strict=True,
+        )
+    ):
         vals = [p[j] for p in mb_parts]
-        ax.bar([i + width / 2 for i in x], vals, width, bottom=bottom, color=c,
-               label=name, hatch="//" if name else None)
+        ax.bar(
+            [i + width / 2 for i in x],
+            vals,
+            width,
+            bottom=bottom,
+            color=c,
+            label=name,
+            hatch="//" if name else None,
+        )
         bottom = [b + v for b, v in zip(bottom, vals, strict=True)]
     ax.axhline(100, color="k", lw=0.8, ls="--")
     ax.set_xticks(list(x), labels)
@@ -195,9 +239,11 @@ def sections(markdown: bool = True) -> list[str]:
 
     run = hil_run()
     if run is None:
-        return ["No hardware-in-the-loop run in build/system/: run `make test "
-                "ARGS='sim/test_system.py'` (the drive segment) or with `-m slow` "
-                "(kingston) first."]
+        return [
+            "No hardware-in-the-loop run in build/system/: run `make test "
+            "ARGS='sim/test_system.py'` (the drive segment) or with `-m slow` "
+            "(kingston) first."
+        ]
     name, acc = run
     thesis = thesis_cycles()
     work = epoch_work(acc, thesis)
@@ -205,6 +251,7 @@ def sections(markdown: bool = True) -> list[str]:
     png = figure(work, clock_list, build_dir() / "budget_epoch.png")
     job = acc.get("job", {})
     mi, dw = acc["matinv"], acc["dwt"]
+    mi_fps, dw_fps = 50e6 / (mi["cycles"] / mi["frames"]), 50e6 / (dw["cycles"] / dw["frames"])
     text = [
         f"Measured in `{name}` (sim/test_system.py: {job.get('data', '?')}, "
         f"{acc['epochs']:,} epochs, {mi['frames']} inverses and {dw['frames']} windows "
@@ -223,8 +270,8 @@ def sections(markdown: bool = True) -> list[str]:
         "inverse (the 15x15 products) plus the 3D mechanization.",
         table(BUDGET_COLUMNS, budget_rows(work, clock_list), markdown=markdown),
         "Throughput, back to back as the cores are now (frames per second at 50 MHz, from "
-        f"the processor's frame time above): matinv6x6 {50e6 / (mi['cycles'] / mi['frames']):,.0f}, "
-        f"dwt_db5_pipeline {50e6 / (dw['cycles'] / dw['frames']):,.0f}. Not done: accepting "
+        f"the processor's frame time above): matinv6x6 {mi_fps:,.0f}, dwt_db5_pipeline "
+        f"{dw_fps:,.0f}. Not done: accepting "
         "the next frame while one computes, and overlapping the DWT's reception with its "
         "level-1 analysis.",
         f"![epoch budget]({png.name})",
