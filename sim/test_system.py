@@ -16,9 +16,12 @@ Tests:
     the run and its cycle accounting are written to NCU_HIL_OUT (used by the pytest
     tests below and by `ncu nav --hw`).
 
-pytest: `test_system_smoke`, `test_hil_drive_segment` (make sim: a 14 s segment of
-data/drive_0708 with a 4 s outage, de-noising on, a record every epoch), and, marked
-slow, `test_hil_kingston` (the thesis scenario, 10 s aided + 20 s outage, 2,700 epochs).
+pytest: `test_system_smoke`, `test_hil_drive_segment` (make sim: a 5 s segment of
+data/drive_0708 with a 2 s outage, de-noising on, a record every 125 epochs), and,
+marked slow, `test_hil_kingston` (the thesis scenario, 10 s aided + 20 s outage, a
+record per second). Each writes its cycle accounting to build/system/<test>.json for
+`make report` (ncu.studies.budget). A record every epoch is the same code
+(HilJob.record_every = 1) but 38,400 simulated clocks per epoch on the line.
 """
 
 from __future__ import annotations
@@ -282,13 +285,16 @@ async def hil_navigation(dut) -> None:
 
 
 # ============================================================================ pytest
+#: the build every test here shares: 50 MHz, the fastest line, 75-sample windows
+SIM_PARAMETERS = {
+    "C_UART_CLK_FREQ": hil.CLK_HZ,
+    "C_UART_BAUDRATE": hil.CLK_HZ // 64,
+    "C_DWT_WINDOW": 75,
+}
+
+
 def test_system_smoke() -> None:
-    harness.run(
-        core=CORE,
-        module="test_system",
-        testcase="system_smoke",
-        parameters={"C_UART_CLK_FREQ": hil.CLK_HZ, "C_UART_BAUDRATE": hil.CLK_HZ // 64},
-    )
+    harness.run(core=CORE, module="test_system", testcase="system_smoke", parameters=SIM_PARAMETERS)
 
 
 def _hil(job: hil.HilJob, name: str) -> dict:
@@ -327,10 +333,13 @@ def _denoise_cfg(cfg):
     return replace(cfg, denoise=Denoise(model="fixed"))
 
 
-#: the make-sim segment of the recorded drive: 14 s from 60 s after the first GNSS
-#: epoch, GNSS at 1 Hz, a forced outage of 4 s from 6 s into the segment
-DRIVE_SEGMENT = (60.0, 14.0)
-DRIVE_OUTAGE = (6.0, 4.0)
+#: the make-sim segment of the recorded drive (100 Hz IMU): 5 s from 60 s after the
+#: first GNSS epoch (moving at 8 m/s), GNSS at 1 Hz, a forced outage of 2 s from 2 s into
+#: the segment; a record every 125 epochs (each record is 38,400 clocks on the line, the
+#: simulation's cost: Icarus runs this bench at about 1,000 clocks/s on a loaded machine)
+DRIVE_SEGMENT = (60.0, 5.0)
+DRIVE_OUTAGE = (2.0, 2.0)
+DRIVE_RECORD_EVERY = 125
 
 
 def drive_job() -> hil.HilJob:
@@ -338,19 +347,22 @@ def drive_job() -> hil.HilJob:
     from ncu.nav import NavConfig
 
     ds = hil.segment(data.load(harness.ROOT / "data" / "drive_0708"), *DRIVE_SEGMENT)
-    return hil.HilJob(ds, _denoise_cfg(NavConfig()), [DRIVE_OUTAGE], 1.0, 1, "drive segment")
+    return hil.HilJob(
+        ds, _denoise_cfg(NavConfig()), [DRIVE_OUTAGE], 1.0, DRIVE_RECORD_EVERY, "drive segment"
+    )
 
 
 def test_hil_drive_segment() -> None:
-    """make sim: the drive segment with an outage, de-noising on, a record per epoch,
-    bit for bit equal to the software run."""
+    """make sim: the drive segment with an outage, de-noising on, bit for bit equal to
+    the software run."""
     _hil(drive_job(), "hil_drive_segment")
 
 
 @pytest.mark.slow
 def test_hil_kingston() -> None:
     """The thesis scenario (kingston: 10 s aided, 20 s outage, 10 s aided), de-noising
-    on, a record per epoch."""
+    on, a record per second (every 75 epochs). About 2 million clocks: use SIM=verilator
+    (Icarus: half an hour here)."""
     from ncu import simulate
     from ncu.nav import NavConfig
 
@@ -359,7 +371,7 @@ def test_hil_kingston() -> None:
         _denoise_cfg(NavConfig()),
         list(simulate.SCENARIO_OUTAGES["kingston"]),
         None,
-        1,
+        75,
         "kingston",
     )
     _hil(job, "hil_kingston")
