@@ -168,19 +168,23 @@ def _nav(args: argparse.Namespace) -> int:
 def _nav_hw(args: argparse.Namespace, ds, cfg, outages):
     """--hw: the run with ncu_top's cores in the loop (ncu.hil, sim/test_system.py),
     the filter in binary32 and the fixed-point de-noiser as the cores compute."""
+    import numpy as np
+
     from ncu import hil
 
     if args.smooth or args.compare_precision:
         raise UserError("--hw: --smooth and --compare-precision are software-only")
-    if args.hw_record_every < 1:
-        raise UserError("--hw-record-every: at least 1")
+    if args.hw_record_rate <= 0:
+        raise UserError("--hw-record-rate: a positive rate")
+    imu_rate = 1.0 / float(np.median(np.diff(ds.imu.t)))
+    every = max(1, round(imu_rate / args.hw_record_rate))
     hw_cfg = hil.hw_config(cfg)
     if hw_cfg != cfg:
         print("--hw: the cores compute in binary32 with the fixed-point de-noiser: "
               "precision float32" + (", --denoise-model fixed" if cfg.denoise else ""),
               file=sys.stderr)
-    run, cycles = hil.run_hw(hil.HilJob(ds, hw_cfg, list(outages), args.gnss_rate,
-                                        args.hw_record_every, ds.name))
+    run, cycles = hil.run_hw(hil.HilJob(ds, hw_cfg, list(outages), args.gnss_rate, every,
+                                        ds.name))
     return run.result, cycles
 
 
@@ -330,9 +334,10 @@ def register(sub) -> None:
     p.add_argument("--hw", action="store_true",
                    help="hardware in the loop: the run on hdl/ncu_top.v in the cocotb bench "
                    "(needs the repository checkout), prints the cycle accounting")
-    p.add_argument("--hw-record-every", type=int, default=1, metavar="N",
-                   help="--hw: a navigation record on the UART every N IMU epochs (1: every "
-                   "epoch; each takes 38,400 simulated clocks on the line)")
+    p.add_argument("--hw-record-rate", type=float, default=1.0, metavar="HZ",
+                   help="--hw: navigation records on the UART at this rate (default 1; the "
+                   "IMU rate: every epoch), each 38,400 simulated clocks on the line; "
+                   "SIM=verilator runs the bench about 20x faster than Icarus")
     p.set_defaults(func=_nav)
 
     p = sub.add_parser("eval", help="evaluation protocol: parameters from the first part, "
