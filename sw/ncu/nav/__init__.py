@@ -1,4 +1,4 @@
-"""GNSS/INS navigation (DESIGN.md §5): the `Navigator` (ncu.nav.navigator), its
+"""GNSS/INS navigation (docs/design.md §5): the `Navigator` (ncu.nav.navigator), its
 measurement models (ncu.nav.models), the integrity gate (ncu.nav.gate), the RTS
 smoother (ncu.nav.smoother), and errors, summaries and the evaluation protocol
 (ncu.nav.evaluate)."""
@@ -36,10 +36,35 @@ from ncu.nav.navigator import (
 from ncu.nav.result import NavResult, Smoothed
 
 __all__ = [
-    "CHANNELS", "SOLUTION_COLUMNS", "THESIS_LEVELS", "Denoise", "EvalPlan", "IntegrityGate",
-    "NavConfig", "NavResult", "Navigator", "Smoothed", "check_outages", "denoise_imu",
-    "evaluate", "format_eval", "format_summary", "horizontal_errors", "in_windows",
-    "initial_alignment", "monte_carlo", "nees", "outage_errors", "outage_series",
-    "outage_windows", "precision_difference", "reference_track", "run", "static_flags",
-    "summarize", "thin_mask", "write_solution", "write_tracks",
+    "CHANNELS",
+    "SOLUTION_COLUMNS",
+    "THESIS_LEVELS",
+    "Denoise",
+    "EvalPlan",
+    "IntegrityGate",
+    "NavConfig",
+    "NavResult",
+    "Navigator",
+    "Smoothed",
+    "check_outages",
+    "denoise_imu",
+    "evaluate",
+    "format_eval",
+    "format_summary",
+    "horizontal_errors",
+    "in_windows",
+    "initial_alignment",
+    "monte_carlo",
+    "nees",
+    "outage_errors",
+    "outage_series",
+    "outage_windows",
+    "precision_difference",
+    "reference_track",
+    "run",
+    "static_flags",
+    "summarize",
+    "thin_mask",
+    "write_solution",
+    "write_tracks",
 ]
