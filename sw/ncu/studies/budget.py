@@ -191,11 +191,18 @@ def figure(work: dict[str, float], clock_list: list[tuple[str, float]], path: Pa
                 [100 * work[k] / epoch for k in ("hw_matinv", "hw_dwt", "fsl", "uart_opb", "sw")]
             )
             mb_parts.append([100 * work[k] / epoch for k in ("mb_inverse", "mb_dwt", "sw")])
-    fig, ax = plt.subplots(figsize=(1.9 * len(labels) + 2, 4.5))
+    fig, (ax, ax2) = plt.subplots(
+        1, 2, figsize=(1.9 * len(labels) + 7, 4.5), gridspec_kw={"width_ratios": [3, 2]}
+    )
     x = range(len(labels))
     width = 0.38
-    names: list[str | None] = ["matinv6x6", "dwt_db5_pipeline", "FSL put/get", "UART (OPB)",
-                               "software"]
+    names: list[str | None] = [
+        "matinv6x6",
+        "dwt_db5_pipeline",
+        "FSL put/get",
+        "UART (OPB)",
+        "software",
+    ]
     colors = ["tab:blue", "tab:cyan", "tab:orange", "tab:green", "tab:gray"]
     bottom = [0.0] * len(labels)
     for j, (name, c) in enumerate(zip(names, colors, strict=True)):
@@ -226,6 +233,25 @@ def figure(work: dict[str, float], clock_list: list[tuple[str, float]], path: Pa
     ax.set_ylabel("% of the epoch (worst epoch)")
     ax.set_title("NCU (left) and MicroBlaze alone (right, thesis cycles)")
     ax.legend(fontsize=7, loc="upper left")
+    # the same work in cycles, log scale: the cores' parts are under 1 % of the epoch
+    parts = ["6x6 inverse", "6 DWT windows", "FSL put/get", "record (OPB)"]
+    hw = [work["hw_matinv"], work["hw_dwt"], work["fsl"], work["uart_opb"]]
+    mb = [work["mb_inverse"], work["mb_dwt"], 0.0, 0.0]
+    xs = range(len(parts))
+    ax2.bar([i - 0.2 for i in xs], hw, 0.4, color="tab:blue", label="NCU cores (simulated)")
+    ax2.bar(
+        [i + 0.2 for i in xs],
+        [v if v else float("nan") for v in mb],
+        0.4,
+        color="tab:purple",
+        hatch="//",
+        label="MicroBlaze (thesis)",
+    )
+    ax2.set_yscale("log")
+    ax2.set_xticks(list(xs), parts, fontsize=8)
+    ax2.set_ylabel("cycles in the worst epoch")
+    ax2.set_title("the hardware's part, in cycles")
+    ax2.legend(fontsize=7)
     fig.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path, dpi=110)
