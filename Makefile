@@ -23,7 +23,7 @@ export SIM WAVES
 STAMP  := $(VENV)/.setup-stamp
 PYTEST := $(VENV)/bin/python -m pytest
 
-.PHONY: setup sim lint test nav latency area report clean
+.PHONY: setup sim lint test nav latency area system report clean
 
 setup: $(STAMP)
 
@@ -53,7 +53,12 @@ latency: setup
 area: setup
 	$(VENV)/bin/ncu area $(ARGS)
 
-report: latency area
+# The long hardware-in-the-loop run (kingston with ncu_top in the loop, under Verilator:
+# a few minutes, most of them the build); its cycle accounting feeds the report's budget
+system: setup
+	SIM=verilator $(PYTEST) -n 1 -m slow -q sim/test_system.py $(ARGS)
+
+report: latency area system
 	$(VENV)/bin/ncu report
 
 clean:
