@@ -169,7 +169,9 @@ def _nav(args: argparse.Namespace) -> int:
     return 0 if np.isfinite(res.lat).all() else 1
 
 
-def _nav_hw(args: argparse.Namespace, ds, cfg, outages):
+def _nav_hw(
+    args: argparse.Namespace, ds: Any, cfg: Any, outages: list[tuple[float, float]]
+) -> tuple[Any, dict[str, Any]]:
     """--hw: the run with ncu_top's cores in the loop (ncu.hil, sim/test_system.py),
     the filter in binary32 and the fixed-point de-noiser as the cores compute."""
     import numpy as np
