@@ -49,6 +49,8 @@ from ncu import hil, linalg, navrecord, wavelet
 
 CORE = "ncu_top"
 TX_FIFO, STAT, CTRL, TX_OCC = 0x04, 0x08, 0x0C, 0x14
+#: longest wait for a kernel's answer (dwt at 5 levels with one MAC: about 7,000)
+FRAME_TIMEOUT_CYCLES = 20_000
 
 
 # ============================================================================ bench
@@ -109,9 +111,11 @@ class TB(Bench):
         self, key: str, port: FslPort, words: list[tuple[int, int]]
     ) -> list[tuple[int, int]]:
         t0 = self.now()
-        await port.put(words)
+        # bounded, so a core that stops answering fails the run instead of hanging it
+        bound = 4 * len(words) + FRAME_TIMEOUT_CYCLES
+        await self.within(port.put(words), bound)
         t1 = self.now()
-        out, t2 = await port.get()
+        out, t2 = await self.within(port.get(), bound)
         t3 = self.now()
         a = self.acc[key]
         a["frames"] += 1
