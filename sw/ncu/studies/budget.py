@@ -288,7 +288,8 @@ def sections(markdown: bool = True) -> list[str]:
         f"(put {dw['put'] / dw['frames']:.1f}, compute {dw['compute'] / dw['frames']:.1f}, get "
         f"{dw['get'] / dw['frames']:.1f}), mean over its 3- and 5-level windows; "
         f"{acc['opb']['cycles'] / max(acc['uart']['records'], 1):.1f} OPB cycles per "
-        f"{NAV_RECORD_BYTES}-byte record. Thesis: docs/design.md §6, config 3 (BRAM). "
+        f"{NAV_RECORD_BYTES}-byte record (its TX writes and the TX_OCC reads). "
+        "Thesis: docs/design.md §6, config 3 (BRAM). "
         f"{clock_note}",
         "Worst epoch: a GNSS update (one 6x6 inverse), the end of a de-noising window (six "
         "frames, levels " + ", ".join(f"{k} {v}" for k, v in THESIS_LEVELS.items()) + ") and "
