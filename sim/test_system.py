@@ -379,3 +379,17 @@ def test_hil_kingston() -> None:
         "kingston",
     )
     _hil(job, "hil_kingston")
+
+
+@pytest.mark.slow
+def test_hil_every_epoch() -> None:
+    """A record every epoch (the real system's rate) on 1.5 s of kingston with GNSS at
+    1 Hz: a record per epoch decoded from TX (about 110), each equal to the one written, the solution bit
+    for bit the software run's. About 4.5 million clocks: use SIM=verilator."""
+    from ncu import simulate
+    from ncu.nav import NavConfig
+
+    ds = hil.segment(simulate.SCENARIOS["kingston"](), 4.0, 1.5)
+    _hil(
+        hil.HilJob(ds, _denoise_cfg(NavConfig()), [], None, 1, "kingston 1.5 s"), "hil_every_epoch"
+    )
