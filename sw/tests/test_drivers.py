@@ -10,7 +10,7 @@ verilated.py); its output is compared with the NumPy models:
   through ncu_dwt_denoise(), bit-exact with ncu.wavelet.core_frame;
 - axi_uart_buffered: navigation records packed by ncu_nav_record_pack() and sent with
   ncu_uart_write_all(), looped back and read with ncu_uart_recv_byte(): the line and
-  the received bytes equal ncu.navrecord.pack, no SLVERR, no frame error.
+  the received bytes equal ncu.navrecord.encode, no SLVERR, no frame error.
 """
 
 from __future__ import annotations
@@ -22,7 +22,7 @@ import verilated as v
 
 from ncu import wavelet as wv
 from ncu.linalg import gauss_jordan_inv_status, to_words
-from ncu.navrecord import NavFields, pack
+from ncu.navrecord import NavRecord, encode
 
 C = v.ROOT / "sw" / "tests" / "c"
 D = v.DRIVERS
@@ -121,26 +121,26 @@ def test_uart_driver() -> None:
         parameters=params,
     )
     records = [
-        NavFields(
+        NavRecord(
             t=345600.0 + k / 75,
             lat=0.7853981634 + 1e-7 * k,
             lon=-1.2915436465 - 2e-7 * k,
             h=12345.678 + 0.1 * k,
-            v_enu=(-12.345, 23.456 + k, -0.123),
-            rph=(0.01234, -0.02345, 3.14159),
+            v=(-12.345, 23.456 + k, -0.123),
+            rpy=(0.01234, -0.02345, 3.14159),
             status=0x00FF ^ k,
         )
         for k in range(3)
     ]
     stdin = "".join(
-        " ".join(float(x).hex() for x in (r.t, r.lat, r.lon, r.h, *r.v_enu, *r.rph))
+        " ".join(float(x).hex() for x in (r.t, r.lat, r.lon, r.h, *r.v, *r.rpy))
         + f" {r.status:x}\n"
         for r in records
     )
     out, err = v.run(exe, stdin, "+bit_clocks=64")
-    expected = [pack(r) for r in records]
+    expected = [encode(r) for r in records]
     got_rx = [bytes.fromhex(line[3:]) for line in out.splitlines() if line.startswith("rx ")]
-    assert got_rx == expected, "looped-back bytes differ from ncu.navrecord.pack"
+    assert got_rx == expected, "looped-back bytes differ from ncu.navrecord.encode"
     m = re.search(r"line:(.*)", err)
     assert m, err
     line = bytes.fromhex(m.group(1))
