@@ -31,10 +31,12 @@ REPO = Path(__file__).resolve().parents[1]
 
 @dataclass(frozen=True)
 class Task:
-    """One sby task: `sby` is the file's stem (formal/<sby>.sby)."""
+    """One sby task: `sby` is the file's stem (formal/<sby>.sby). Tasks listed after a
+    `--` line of [tasks] are not default tasks: they run only when -k names them."""
 
     sby: str
     task: str
+    default: bool = True
 
     @property
     def name(self) -> str:
@@ -70,13 +72,16 @@ def list_tasks(root: Path) -> list[Task]:
     tasks: list[Task] = []
     for sby in sorted((root / "formal").glob("*.sby")):
         section = None
+        default = True
         for line in sby.read_text().splitlines():
             line = line.split("#", 1)[0].strip()
             if line.startswith("["):
                 section = line.strip("[]")
                 continue
-            if section == "tasks" and line:
-                tasks.append(Task(sby.stem, line.split()[0]))
+            if section == "tasks" and line == "--":
+                default = False
+            elif section == "tasks" and line:
+                tasks.append(Task(sby.stem, line.split()[0], default))
     return tasks
 
 
@@ -148,7 +153,8 @@ def main(argv: list[str] | None = None) -> int:
     root = args.root.resolve()
     build = (args.build or root / "build" / "formal").resolve()
     build.mkdir(parents=True, exist_ok=True)
-    tasks = [t for t in list_tasks(root) if args.pattern in t.name]
+    tasks = [t for t in list_tasks(root)
+             if args.pattern in t.name and (t.default or args.pattern in t.task)]
     if not tasks:
         print(f"formal: no task matches '{args.pattern}'", file=sys.stderr)
         return 1

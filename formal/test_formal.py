@@ -1,0 +1,116 @@
+"""Each formal proof must be able to fail: one injected bug per proof.
+
+For every entry of MUTANTS the test copies hdl/ and formal/ to a temporary tree, applies
+one textual patch to one RTL file (the patched text must occur exactly once), runs that
+proof's task there with tools/formal.py and checks that it no longer passes: FAIL (a
+counterexample trace from reset within the depth) or UNKNOWN (the induction step fails:
+the bug breaks an invariant the proof needs), never ERROR (a patch that does not even
+elaborate proves nothing). The same task on the unpatched copy must PASS.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[1]
+FORMAL = [sys.executable, str(REPO / "tools" / "formal.py")]
+
+
+@dataclass(frozen=True)
+class Mutant:
+    """A bug: in `path`, `old` (occurring once) becomes `new`; `task` must stop passing."""
+
+    task: str
+    path: str
+    old: str
+    new: str
+    bug: str
+
+
+MUTANTS = [
+    Mutant("fsl_if:d16_prove", "hdl/fsl_if.v",
+           "full_q     <= (count_d == DEPTH);",
+           "full_q     <= (count_d == DEPTH - 1'b1);",
+           "FSL_Full one word early (off by one)"),
+    Mutant("fsl_if:d2_prove", "hdl/fsl_if.v",
+           "overflow_q <= overflow_q || (FSL_M_Write && full_q);",
+           "overflow_q <= FSL_M_Write && full_q;",
+           "FSL_Overflow not sticky"),
+    Mutant("fsl_if:d1_prove", "hdl/fsl_if.v",
+           "reg [3:0] por_cnt_q = 4'd15;",
+           "reg [3:0] por_cnt_q = 4'd14;",
+           "power-on reset one clock short"),
+    Mutant("fsl_if:bram5_prove", "hdl/fsl_if.v",
+           "q1_sel  = !inflight_q;",
+           "q1_sel  = inflight_q;",
+           "block-RAM queue refilled from the wrong source (word order/integrity)"),
+    Mutant("fifo_fwft:d16_prove", "hdl/common/fifo_fwft.v",
+           "wire load    = ram_has && (!head_valid_q || do_rd);",
+           "wire load    = ram_has && !head_valid_q;",
+           "head register not refilled at a read (bubble after every read)"),
+    Mutant("fifo_fwft:d2_prove", "hdl/common/fifo_fwft.v",
+           "wire do_wr   = wr_en && (count_q != DEPTH);",
+           "wire do_wr   = wr_en;",
+           "a write while full is accepted (overwrites a stored word)"),
+    Mutant("ram_sdp:d4_prove", "hdl/common/ram_sdp.v",
+           "rd_data <= mem[rd_addr];",
+           "rd_data <= (wr_en && wr_addr == rd_addr) ? wr_data : mem[rd_addr];",
+           "write-first instead of read-first"),
+    Mutant("uart_tx:n81_prove", "hdl/uart/uart_tx.v",
+           "wire frame_end = busy_q && bit_end && (bit_q == LAST_BIT);",
+           "wire frame_end = busy_q && tick && (sub_q == 4'd14) && (bit_q == LAST_BIT);",
+           "stop bit one tick short"),
+    Mutant("uart_tx:e71_prove", "hdl/uart/uart_tx.v",
+           "wire parity = (C_ODD_PARITY != 0) ? ~^data : ^data;",
+           "wire parity = (C_ODD_PARITY != 0) ? ^data : ~^data;",
+           "parity sense inverted"),
+    Mutant("uart_baud_gen:frac_prove", "hdl/uart/uart_baud_gen.v",
+           "wire         wrap = (sum >= MOD);",
+           "wire         wrap = (sum > MOD);",
+           "accumulator wraps one step late (rate error)"),
+    Mutant("opb_uart_buffered:opb_prove", "hdl/opb_uart_buffered.v",
+           "wire        start  = hit && !ack_q;",
+           "wire        start  = hit;",
+           "Sl_xferAck held for two clocks (every clock of OPB_select)"),
+    Mutant("opb_uart_buffered:opb_prove", "hdl/opb_uart_buffered.v",
+           "dbus_q <= rd ? (rdata & lanes) : 32'd0;",
+           "dbus_q <= rdata & lanes;",
+           "Sl_DBus driven outside read acknowledges"),
+]
+
+
+def copy_tree(dst: Path) -> None:
+    for sub in ("hdl", "formal", "tools"):
+        shutil.copytree(REPO / sub, dst / sub, ignore=shutil.ignore_patterns("__pycache__"))
+    # the tools (.venv/bin) are found through the real tree
+    (dst / ".venv").symlink_to(REPO / ".venv")
+
+
+def run_task(root: Path, task: str) -> str:
+    """The result column of `task` run by tools/formal.py in `root`."""
+    proc = subprocess.run([*FORMAL, "--root", str(root), "--jobs", "1", "-k", task],
+                          capture_output=True, text=True, check=False)
+    m = re.search(rf"^{re.escape(task)}\s.*\s(\S+)\s*$", proc.stdout, re.M)
+    assert m, f"no result row for {task}:\n{proc.stdout}\n{proc.stderr}"
+    return m.group(1)
+
+
+@pytest.mark.formal
+@pytest.mark.parametrize("mutant", MUTANTS, ids=[f"{m.task}-{i}" for i, m in enumerate(MUTANTS)])
+def test_mutant_fails(mutant: Mutant, tmp_path: Path) -> None:
+    copy_tree(tmp_path)
+    assert run_task(tmp_path, mutant.task) == "PASS", f"{mutant.task} fails unmodified"
+    target = tmp_path / mutant.path
+    text = target.read_text()
+    assert text.count(mutant.old) == 1, f"patch text not found once in {mutant.path}"
+    target.write_text(text.replace(mutant.old, mutant.new))
+    result = run_task(tmp_path, mutant.task)
+    assert result in ("FAIL", "UNKNOWN"), \
+        f"{mutant.task} with bug '{mutant.bug}': {result} (expected FAIL or UNKNOWN)"
