@@ -2,6 +2,7 @@
 # Every target depends on `setup`, so on a fresh machine `make sim` alone works.
 #   make sim                 lint + every cocotb test + sw tests (what CI runs)
 #   make test ARGS='...'     pytest only, e.g. ARGS='sim/test_fsl.py -k reset'
+#   make formal              SymbiYosys proofs in formal/ (ARGS='-k fsl_if' for some)
 #   SIM=verilator make sim   the same under Verilator (default: icarus)
 #   WAVES=1 make test ...    one waveform per test under sim_build/ (see README)
 
@@ -23,7 +24,7 @@ export SIM WAVES
 STAMP  := $(VENV)/.setup-stamp
 PYTEST := $(VENV)/bin/python -m pytest
 
-.PHONY: setup sim lint test nav latency area report clean
+.PHONY: setup sim lint test formal nav latency area report clean
 
 setup: $(STAMP)
 
@@ -39,6 +40,12 @@ lint: setup
 
 test: setup
 	$(PYTEST) -n $(JOBS) $(ARGS)
+
+# Formal proofs (formal/*.sby: k-induction + cover, 2 at a time), then the mutation test
+# that each proof catches its injected bug (formal/test_formal.py)
+formal: setup
+	$(VENV)/bin/python tools/formal.py $(ARGS)
+	FORMAL_UNPATCHED_PASSED=1 $(PYTEST) -n 2 -m formal formal/test_formal.py
 
 # The main job: navigation on the built-in simulated drive (thesis setting: Kingston,
 # 75 Hz tactical IMU, 10 s aided then a 20 s GNSS outage); figures + summary in out/nav/

@@ -5,11 +5,14 @@ one textual patch to one RTL file (the patched text must occur exactly once), ru
 proof's task there with tools/formal.py and checks that it no longer passes: FAIL (a
 counterexample trace from reset within the depth) or UNKNOWN (the induction step fails:
 the bug breaks an invariant the proof needs), never ERROR (a patch that does not even
-elaborate proves nothing). The same task on the unpatched copy must PASS.
+elaborate proves nothing). The same task on the unpatched copy must PASS; `make formal`
+has just run every unpatched proof and sets FORMAL_UNPATCHED_PASSED=1, so the test skips
+that repetition there.
 """
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
 import subprocess
@@ -75,6 +78,14 @@ MUTANTS = [
            "wire         wrap = (sum >= MOD);",
            "wire         wrap = (sum > MOD);",
            "accumulator wraps one step late (rate error)"),
+    Mutant("uart_rx:n81_prove", "hdl/uart/uart_rx.v",
+           "shift_q <= {vote, shift_q[C_DATA_BITS-1:1]};",
+           "shift_q <= {shift_q[C_DATA_BITS-2:0], vote};",
+           "data bits assembled MSB first"),
+    Mutant("uart_rx:n81_prove", "hdl/uart/uart_rx.v",
+           "wire decide = busy_q && tick && (sub_q == 4'd9);",
+           "wire decide = busy_q && tick && (sub_q == 4'd12);",
+           "bits voted 3 ticks late (off the middle of the bit)"),
     Mutant("opb_uart_buffered:opb_prove", "hdl/opb_uart_buffered.v",
            "wire        start  = hit && !ack_q;",
            "wire        start  = hit;",
@@ -106,7 +117,8 @@ def run_task(root: Path, task: str) -> str:
 @pytest.mark.parametrize("mutant", MUTANTS, ids=[f"{m.task}-{i}" for i, m in enumerate(MUTANTS)])
 def test_mutant_fails(mutant: Mutant, tmp_path: Path) -> None:
     copy_tree(tmp_path)
-    assert run_task(tmp_path, mutant.task) == "PASS", f"{mutant.task} fails unmodified"
+    if os.environ.get("FORMAL_UNPATCHED_PASSED") != "1":
+        assert run_task(tmp_path, mutant.task) == "PASS", f"{mutant.task} fails unmodified"
     target = tmp_path / mutant.path
     text = target.read_text()
     assert text.count(mutant.old) == 1, f"patch text not found once in {mutant.path}"

@@ -154,7 +154,7 @@ def main(argv: list[str] | None = None) -> int:
     build = (args.build or root / "build" / "formal").resolve()
     build.mkdir(parents=True, exist_ok=True)
     tasks = [t for t in list_tasks(root)
-             if args.pattern in t.name and (t.default or args.pattern in t.task)]
+             if args.pattern in t.name and (t.default or (args.pattern and args.pattern in t.task))]
     if not tasks:
         print(f"formal: no task matches '{args.pattern}'", file=sys.stderr)
         return 1
