@@ -38,62 +38,104 @@ class Mutant:
 
 
 MUTANTS = [
-    Mutant("fsl_if:d16_prove", "hdl/fsl_if.v",
-           "full_q     <= (count_d == DEPTH);",
-           "full_q     <= (count_d == DEPTH - 1'b1);",
-           "FSL_Full one word early (off by one)"),
-    Mutant("fsl_if:d2_prove", "hdl/fsl_if.v",
-           "overflow_q <= overflow_q || (FSL_M_Write && full_q);",
-           "overflow_q <= FSL_M_Write && full_q;",
-           "FSL_Overflow not sticky"),
-    Mutant("fsl_if:d1_prove", "hdl/fsl_if.v",
-           "reg [3:0] por_cnt_q = 4'd15;",
-           "reg [3:0] por_cnt_q = 4'd14;",
-           "power-on reset one clock short"),
-    Mutant("fsl_if:bram5_prove", "hdl/fsl_if.v",
-           "q1_sel  = !inflight_q;",
-           "q1_sel  = inflight_q;",
-           "block-RAM queue refilled from the wrong source (word order/integrity)"),
-    Mutant("fifo_fwft:d16_prove", "hdl/common/fifo_fwft.v",
-           "wire load    = ram_has && (!head_valid_q || do_rd);",
-           "wire load    = ram_has && !head_valid_q;",
-           "head register not refilled at a read (bubble after every read)"),
-    Mutant("fifo_fwft:d2_prove", "hdl/common/fifo_fwft.v",
-           "wire do_wr   = wr_en && (count_q != DEPTH);",
-           "wire do_wr   = wr_en;",
-           "a write while full is accepted (overwrites a stored word)"),
-    Mutant("ram_sdp:d4_prove", "hdl/common/ram_sdp.v",
-           "rd_data <= mem[rd_addr];",
-           "rd_data <= (wr_en && wr_addr == rd_addr) ? wr_data : mem[rd_addr];",
-           "write-first instead of read-first"),
-    Mutant("uart_tx:n81_prove", "hdl/uart/uart_tx.v",
-           "wire frame_end = busy_q && bit_end && (bit_q == LAST_BIT);",
-           "wire frame_end = busy_q && tick && (sub_q == 4'd14) && (bit_q == LAST_BIT);",
-           "stop bit one tick short"),
-    Mutant("uart_tx:e71_prove", "hdl/uart/uart_tx.v",
-           "wire parity = (C_ODD_PARITY != 0) ? ~^data : ^data;",
-           "wire parity = (C_ODD_PARITY != 0) ? ^data : ~^data;",
-           "parity sense inverted"),
-    Mutant("uart_baud_gen:frac_prove", "hdl/uart/uart_baud_gen.v",
-           "wire         wrap = (sum >= MOD);",
-           "wire         wrap = (sum > MOD);",
-           "accumulator wraps one step late (rate error)"),
-    Mutant("uart_rx:n81_prove", "hdl/uart/uart_rx.v",
-           "shift_q <= {vote, shift_q[C_DATA_BITS-1:1]};",
-           "shift_q <= {shift_q[C_DATA_BITS-2:0], vote};",
-           "data bits assembled MSB first"),
-    Mutant("uart_rx:n81_prove", "hdl/uart/uart_rx.v",
-           "wire decide = busy_q && tick && (sub_q == 4'd9);",
-           "wire decide = busy_q && tick && (sub_q == 4'd12);",
-           "bits voted 3 ticks late (off the middle of the bit)"),
-    Mutant("opb_uart_buffered:opb_prove", "hdl/opb_uart_buffered.v",
-           "wire        start  = hit && !ack_q;",
-           "wire        start  = hit;",
-           "Sl_xferAck held for two clocks (every clock of OPB_select)"),
-    Mutant("opb_uart_buffered:opb_prove", "hdl/opb_uart_buffered.v",
-           "dbus_q <= rd ? (rdata & lanes) : 32'd0;",
-           "dbus_q <= rdata & lanes;",
-           "Sl_DBus driven outside read acknowledges"),
+    Mutant(
+        "fsl_if:d16_prove",
+        "hdl/fsl_if.v",
+        "full_q     <= (count_d == DEPTH);",
+        "full_q     <= (count_d == DEPTH - 1'b1);",
+        "FSL_Full one word early (off by one)",
+    ),
+    Mutant(
+        "fsl_if:d2_prove",
+        "hdl/fsl_if.v",
+        "overflow_q <= overflow_q || (FSL_M_Write && full_q);",
+        "overflow_q <= FSL_M_Write && full_q;",
+        "FSL_Overflow not sticky",
+    ),
+    Mutant(
+        "fsl_if:d1_prove",
+        "hdl/fsl_if.v",
+        "reg [3:0] por_cnt_q = 4'd15;",
+        "reg [3:0] por_cnt_q = 4'd14;",
+        "power-on reset one clock short",
+    ),
+    Mutant(
+        "fsl_if:bram5_prove",
+        "hdl/fsl_if.v",
+        "q1_sel  = !inflight_q;",
+        "q1_sel  = inflight_q;",
+        "block-RAM queue refilled from the wrong source (word order/integrity)",
+    ),
+    Mutant(
+        "fifo_fwft:d16_prove",
+        "hdl/common/fifo_fwft.v",
+        "wire load    = ram_has && (!head_valid_q || do_rd);",
+        "wire load    = ram_has && !head_valid_q;",
+        "head register not refilled at a read (bubble after every read)",
+    ),
+    Mutant(
+        "fifo_fwft:d2_prove",
+        "hdl/common/fifo_fwft.v",
+        "wire do_wr   = wr_en && (count_q != DEPTH);",
+        "wire do_wr   = wr_en;",
+        "a write while full is accepted (overwrites a stored word)",
+    ),
+    Mutant(
+        "ram_sdp:d4_prove",
+        "hdl/common/ram_sdp.v",
+        "rd_data <= mem[rd_addr];",
+        "rd_data <= (wr_en && wr_addr == rd_addr) ? wr_data : mem[rd_addr];",
+        "write-first instead of read-first",
+    ),
+    Mutant(
+        "uart_tx:n81_prove",
+        "hdl/uart/uart_tx.v",
+        "wire frame_end = busy_q && bit_end && (bit_q == LAST_BIT);",
+        "wire frame_end = busy_q && tick && (sub_q == 4'd14) && (bit_q == LAST_BIT);",
+        "stop bit one tick short",
+    ),
+    Mutant(
+        "uart_tx:e71_prove",
+        "hdl/uart/uart_tx.v",
+        "wire parity = (C_ODD_PARITY != 0) ? ~^data : ^data;",
+        "wire parity = (C_ODD_PARITY != 0) ? ^data : ~^data;",
+        "parity sense inverted",
+    ),
+    Mutant(
+        "uart_baud_gen:frac_prove",
+        "hdl/uart/uart_baud_gen.v",
+        "wire         wrap = (sum >= MOD);",
+        "wire         wrap = (sum > MOD);",
+        "accumulator wraps one step late (rate error)",
+    ),
+    Mutant(
+        "uart_rx:n81_prove",
+        "hdl/uart/uart_rx.v",
+        "shift_q <= {vote, shift_q[C_DATA_BITS-1:1]};",
+        "shift_q <= {shift_q[C_DATA_BITS-2:0], vote};",
+        "data bits assembled MSB first",
+    ),
+    Mutant(
+        "uart_rx:n81_prove",
+        "hdl/uart/uart_rx.v",
+        "wire decide = busy_q && tick && (sub_q == 4'd9);",
+        "wire decide = busy_q && tick && (sub_q == 4'd12);",
+        "bits voted 3 ticks late (off the middle of the bit)",
+    ),
+    Mutant(
+        "opb_uart_buffered:opb_prove",
+        "hdl/opb_uart_buffered.v",
+        "wire        start  = hit && !ack_q;",
+        "wire        start  = hit;",
+        "Sl_xferAck held for two clocks (every clock of OPB_select)",
+    ),
+    Mutant(
+        "opb_uart_buffered:opb_prove",
+        "hdl/opb_uart_buffered.v",
+        "dbus_q <= rd ? (rdata & lanes) : 32'd0;",
+        "dbus_q <= rdata & lanes;",
+        "Sl_DBus driven outside read acknowledges",
+    ),
 ]
 
 
@@ -106,8 +148,12 @@ def copy_tree(dst: Path) -> None:
 
 def run_task(root: Path, task: str) -> str:
     """The result column of `task` run by tools/formal.py in `root`."""
-    proc = subprocess.run([*FORMAL, "--root", str(root), "--jobs", "1", "-k", task],
-                          capture_output=True, text=True, check=False)
+    proc = subprocess.run(
+        [*FORMAL, "--root", str(root), "--jobs", "1", "-k", task],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     m = re.search(rf"^{re.escape(task)}\s.*\s(\S+)\s*$", proc.stdout, re.M)
     assert m, f"no result row for {task}:\n{proc.stdout}\n{proc.stderr}"
     return m.group(1)
@@ -124,5 +170,6 @@ def test_mutant_fails(mutant: Mutant, tmp_path: Path) -> None:
     assert text.count(mutant.old) == 1, f"patch text not found once in {mutant.path}"
     target.write_text(text.replace(mutant.old, mutant.new))
     result = run_task(tmp_path, mutant.task)
-    assert result in ("FAIL", "UNKNOWN"), \
+    assert result in ("FAIL", "UNKNOWN"), (
         f"{mutant.task} with bug '{mutant.bug}': {result} (expected FAIL or UNKNOWN)"
+    )

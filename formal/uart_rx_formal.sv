@@ -14,6 +14,8 @@
 //     (16*9 + 9 + 2 ticks after the start edge, counting the synchroniser), with the
 //     transmitted data, and no frame_err, brk or parity_err ever;
 //   - busy exactly from the start bit's sample 0 to the stop bit's vote.
+// At F_RATE_MAX = 268 (+4.69 %) the proof fails: with the start edge just after a tick,
+// samples 8 and 9 of the last data bit fall into the stop bit.
 // The invariants under "internal" tie the receiver's counters, samples and shift
 // register to the model so that k-induction closes.
 
@@ -21,8 +23,8 @@
 
 module uart_rx_formal #(
     // line position units a tick at the transmitter's rate; 256 = the exact baud rate
-    parameter integer F_RATE_MIN = 243,    // -5.08 %
-    parameter integer F_RATE_MAX = 267,    // +4.30 %
+    parameter integer F_RATE_MIN = 241,    // -5.86 %
+    parameter integer F_RATE_MAX = 267,    // +4.30 % (268, +4.69 %, fails: below)
     // idle ticks between the end of a stop bit and the next start bit
     parameter integer F_GAP      = 16
 ) (
