@@ -37,8 +37,10 @@ from cocotb.triggers import ClockCycles, FallingEdge, ReadOnly, RisingEdge
 from cocotb.utils import get_sim_time
 
 import harness
+from bfm.bench import pauses
 from bfm.bulk import BulkBench
-from bfm.fsl import FslWord, KernelBench, Scoreboard, pauses
+from bfm.fsl import FslWord, KernelBench
+from bfm.scoreboard import Scoreboard
 from ncu import fp32
 from ncu.fp32 import special_values
 from ncu.linalg import from_words, gauss_jordan_inv_status, to_words
@@ -318,30 +320,27 @@ async def innovation(dut) -> None:
 def kalman_innovations(max_frames: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
     """The 6x6 innovation covariances the float32 navigator inverts on the recorded drive
     (1 Hz GNSS, 20 s outages), with the inverses it got from the model. Captured by
-    wrapping the navigator's Gauss-Jordan function; evenly thinned to `max_frames`, the
-    first update after every outage (the largest P) always kept."""
-    from ncu import data, navigate
+    giving the navigator a recording wrapper of the Gauss-Jordan model as its inverse;
+    evenly thinned to `max_frames`, the first update after every outage (the largest P)
+    always kept."""
+    from ncu import data, nav
+    from ncu.linalg import gauss_jordan_inv
     from ncu.paths import repo_root
 
     drive = repo_root() / "data" / "drive_0708"
     assert (drive / "gnss_1934_sf.pos").is_file(), f"recorded drive not found at {drive}"
     captured: list[tuple[float, np.ndarray, np.ndarray]] = []
-    model = navigate.gauss_jordan_inv
 
     def recording(s, **kwargs):
-        x = model(s, **kwargs)
+        x = gauss_jordan_inv(s, **kwargs)
         if np.shape(s) == (6, 6) and kwargs.get("dtype") == np.float32:
             captured.append((len(captured), np.array(s, np.float32), x))
         return x
 
     ds = data.load(drive)
-    outages = navigate.outage_series(20.0, span=float(ds.gnss.t[-1] - ds.gnss.t[0]))
-    navigate.gauss_jordan_inv = recording
-    try:
-        navigate.run(ds, navigate.NavConfig(precision="float32"), outages=outages,
-                     gnss_rate=1.0)
-    finally:
-        navigate.gauss_jordan_inv = model
+    outages = nav.outage_series(20.0, span=float(ds.gnss.t[-1] - ds.gnss.t[0]))
+    nav.run(ds, nav.NavConfig(precision="float32"), outages=outages, gnss_rate=1.0,
+            inverse=recording)
     assert len(captured) > 100, f"only {len(captured)} 6x6 inversions captured"
     # the first inversion after a jump in the position variance: an outage just ended
     var = np.array([float(s[0, 0]) for _, s, _ in captured])
@@ -704,8 +703,6 @@ async def recip_stream(dut) -> None:
 
 
 # ============================================================================ pytest
-FP_SOURCES = sorted(str(p) for p in (harness.HDL / "fp").glob("*.v"))
-SOURCES = ["tb_matinv6x6.v", "matinv6x6.v", "ram_sdp.v", "lzc.v", "fsl_if.v", *FP_SOURCES]
 
 CONFIGS = [{"C_PIVOT": p, "C_LANES": n} for p in (0, 1) for n in (1, 2, 3, 6)]
 # other arithmetic: the shortest and longest fp pipelines, and the general fp32_div
@@ -728,11 +725,11 @@ def _id(cfg: dict) -> str:
 
 
 def _run(cfg: dict, tests: list[str]) -> Path:
-    return _run_tb("tb_matinv6x6", SOURCES, {**FP_DEFAULT, **cfg}, tests)
+    return _run_tb("matinv6x6", "sim", {**FP_DEFAULT, **cfg}, tests)
 
 
-def _run_tb(toplevel: str, sources: list[str], params: dict, tests: list[str]) -> Path:
-    return harness.run(toplevel=toplevel, sources=sources, module="test_matinv",
+def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:
+    return harness.run(core=core, target=target, module="test_matinv",
                        parameters=params, testcase=tests)
 
 
@@ -754,7 +751,7 @@ def test_matinv_fp_latencies(cfg: dict) -> None:
 @pytest.mark.parametrize("radix", [1, 2, 4], ids=lambda r: f"radix{r}")
 def test_matinv_recip(radix: int) -> None:
     latency = -(-27 // radix) + 2
-    _run_tb("tb_fp32_recip", ["tb_fp32_recip.v", "tb_bulk.v", "fp32_recip.v"],
+    _run_tb("fp", "sim_recip",
             {"C_RADIX_BITS": radix, "C_LATENCY": latency}, ["recip_vectors", "recip_stream"])
 
 
