@@ -78,8 +78,9 @@ def _verilator_make_flags() -> str:
     return ""
 
 
-def _fingerprint(sim: str, toplevel: str, sources: list[Path],
-                 parameters: Mapping[str, object], waves: bool) -> str:
+def _fingerprint(
+    sim: str, toplevel: str, sources: list[Path], parameters: Mapping[str, object], waves: bool
+) -> str:
     h = hashlib.sha256()
     h.update(f"{sim}|{toplevel}|{sorted(parameters.items())}|{waves}".encode())
     for path in sources:
@@ -154,8 +155,11 @@ def run(
     env = {f"PARAM_{k}": str(v) for k, v in parameters.items()}
     env.update(extra_env or {})
     if seed is None:
-        seed = int(os.environ["SEED"]) if os.environ.get("SEED") else (
-            zlib.crc32(f"{toplevel}/{_current_test_name()}".encode()) & 0x7FFFFFFF)
+        seed = (
+            int(os.environ["SEED"])
+            if os.environ.get("SEED")
+            else (zlib.crc32(f"{toplevel}/{_current_test_name()}".encode()) & 0x7FFFFFFF)
+        )
     args = list(plusargs)
     if waves and sim == "icarus":
         args.append(f"+dumpfile_path={test_dir / 'waves.fst'}")

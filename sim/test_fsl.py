@@ -96,25 +96,26 @@ class TB(Bench):
         await ClockCycles(self.dut.FSL_Clk, cycles)
         await FallingEdge(self.dut.FSL_Clk)
         self.dut.SYS_Rst.value = 0
-        for _ in range(POR_CYCLES + 4):         # a power-on reset may still run
+        for _ in range(POR_CYCLES + 4):  # a power-on reset may still run
             if not int(self.dut.FSL_Rst.value):
                 break
             await FallingEdge(self.dut.FSL_Clk)
         assert not int(self.dut.FSL_Rst.value), "FSL_Rst stuck after SYS_Rst"
-        self.sink.clear()      # whatever a previous test left in the link is gone
+        self.sink.clear()  # whatever a previous test left in the link is gone
 
     def _compare(self, name: str, got: int, exp: int) -> None:
         if got != exp:
             self.mismatches += 1
             if self.mismatches <= 20:
-                self.log.error("cycle %d: %s = %d, fsl_v20 model says %d",
-                               self.cycles_checked, name, got, exp)
+                self.log.error(
+                    "cycle %d: %s = %d, fsl_v20 model says %d", self.cycles_checked, name, got, exp
+                )
 
     async def _monitor(self) -> None:
         """Each cycle (settled values, mid-cycle): compare outputs with the model, then
         step the model with this cycle's inputs."""
         d, m = self.dut, self.model
-        await RisingEdge(d.FSL_Clk)     # registers are X before the first edge
+        await RisingEdge(d.FSL_Clk)  # registers are X before the first edge
         while True:
             await FallingEdge(d.FSL_Clk)
             await ReadOnly()
@@ -124,8 +125,9 @@ class TB(Bench):
                 # FSL_Rst just rose: the link clears at the next edge, from where the
                 # model's initial (reset) state holds
                 self.synced = True
-                m.step(sys_rst=bool(int(d.SYS_Rst.value)), write=False, data=0, control=0,
-                       read=False)
+                m.step(
+                    sys_rst=bool(int(d.SYS_Rst.value)), write=False, data=0, control=0, read=False
+                )
                 continue
             self._compare("FSL_Rst", int(d.FSL_Rst.value), int(m.rst))
             self._compare("FSL_M_Full", int(d.FSL_M_Full.value), int(m.full or m.rst))
@@ -143,14 +145,18 @@ class TB(Bench):
             self.cycles_checked += 1
             self.full_cycles += int(m.full)
             write = bool(int(d.FSL_M_Write.value))
-            m.step(sys_rst=bool(int(d.SYS_Rst.value)), write=write,
-                   data=int(d.FSL_M_Data.value) if write else 0,
-                   control=int(d.FSL_M_Control.value) if write else 0,
-                   read=bool(int(d.FSL_S_Read.value)))
+            m.step(
+                sys_rst=bool(int(d.SYS_Rst.value)),
+                write=write,
+                data=int(d.FSL_M_Data.value) if write else 0,
+                control=int(d.FSL_M_Control.value) if write else 0,
+                read=bool(int(d.FSL_S_Read.value)),
+            )
 
     def assert_model_clean(self) -> None:
-        self.log.info("fsl_v20 model: %d cycles checked, %d mismatches",
-                      self.cycles_checked, self.mismatches)
+        self.log.info(
+            "fsl_v20 model: %d cycles checked, %d mismatches", self.cycles_checked, self.mismatches
+        )
         assert self.mismatches == 0, f"{self.mismatches} cycle mismatches against fsl_v20"
         assert self.cycles_checked > 0
 
@@ -182,8 +188,9 @@ async def power_on_reset(dut) -> None:
 
 
 @cocotb.test()
-@cocotb.parametrize(idle=["none", "random30", "bursty"],
-                    backpressure=["none", "every4", "random70", "bursty"])
+@cocotb.parametrize(
+    idle=["none", "random30", "bursty"], backpressure=["none", "every4", "random70", "bursty"]
+)
 async def stream(dut, idle: str, backpressure: str) -> None:
     """Random words under idle/back-pressure: exactly once, in order, cycle-exact flags."""
     tb = TB(dut)
@@ -215,7 +222,7 @@ async def flag_timing(dut) -> None:
     tb.sink.enabled = False
     # one word: exists exactly one cycle after the accepting edge
     tb.source.send_nowait([(0xA5A5A5A5, 1)])
-    await RisingEdge(d.FSL_Clk)      # edge where write is seen (driven at falling edge)
+    await RisingEdge(d.FSL_Clk)  # edge where write is seen (driven at falling edge)
     await ReadOnly()
     assert int(d.FSL_S_Exists.value) == 1 and int(d.FSL_S_Data.value) == 0xA5A5A5A5
     assert int(d.FSL_Control_IRQ.value) == 1
@@ -301,7 +308,7 @@ async def reset_midstream(dut, backpressure: str) -> None:
     await tb.reset()
     tb.source.send_nowait(random_words(rng, tb.depth + 40))
     await ClockCycles(d.FSL_Clk, rng.randint(5, 5 + tb.depth))
-    for _ in range(100):                        # reset with words in the link
+    for _ in range(100):  # reset with words in the link
         if int(d.FSL_S_Exists.value):
             break
         await FallingEdge(d.FSL_Clk)
@@ -348,19 +355,32 @@ async def throughput(dut) -> None:
     in_cycles = (sent[-1] - sent[0]) / PERIOD_NS + 1
     out_cycles = (recv[-1] - recv[0]) / PERIOD_NS + 1
     cycles_per_word = 2 if tb.depth == 1 else 1
-    dut._log.info("depth %d: %d words in %d cycles (in), %d cycles (out), "
-                  "write-to-read latency %d cycle(s)", tb.depth, n, in_cycles, out_cycles,
-                  first_latency)
+    dut._log.info(
+        "depth %d: %d words in %d cycles (in), %d cycles (out), write-to-read latency %d cycle(s)",
+        tb.depth,
+        n,
+        in_cycles,
+        out_cycles,
+        first_latency,
+    )
     assert first_latency == 1, "a word written at edge k is readable at edge k+1"
     assert in_cycles == cycles_per_word * (n - 1) + 1
     assert out_cycles == cycles_per_word * (n - 1) + 1
     from ncu.studies import figures
-    figures.record(f"fsl_if_depth{tb.depth}_style{harness.param('C_IMPL_STYLE', 0)}", {
-        "core": "fsl_if", "C_FSL_DEPTH": tb.depth,
-        "C_IMPL_STYLE": harness.param("C_IMPL_STYLE", 0),
-        "words": n, "cycles_in": in_cycles, "cycles_out": out_cycles,
-        "words_per_cycle": n / out_cycles, "write_to_read_latency": first_latency,
-    })
+
+    figures.record(
+        f"fsl_if_depth{tb.depth}_style{harness.param('C_IMPL_STYLE', 0)}",
+        {
+            "core": "fsl_if",
+            "C_FSL_DEPTH": tb.depth,
+            "C_IMPL_STYLE": harness.param("C_IMPL_STYLE", 0),
+            "words": n,
+            "cycles_in": in_cycles,
+            "cycles_out": out_cycles,
+            "words_per_cycle": n / out_cycles,
+            "write_to_read_latency": first_latency,
+        },
+    )
     tb.assert_model_clean()
 
 
@@ -370,26 +390,29 @@ CONFIGS = [
     {"C_FSL_DEPTH": 2},
     {"C_FSL_DEPTH": 16},
     {"C_FSL_DEPTH": 17},
-    {"C_FSL_DEPTH": 1024},                     # block RAM (automatic above 32)
-    {"C_FSL_DEPTH": 16, "C_IMPL_STYLE": 1},    # block RAM forced, fills often
-    {"C_FSL_DEPTH": 33},                       # first automatic block-RAM depth
+    {"C_FSL_DEPTH": 1024},  # block RAM (automatic above 32)
+    {"C_FSL_DEPTH": 16, "C_IMPL_STYLE": 1},  # block RAM forced, fills often
+    {"C_FSL_DEPTH": 33},  # first automatic block-RAM depth
 ]
 
 
 def _id(cfg: dict) -> str:
-    return "-".join(f"{k.removeprefix('C_FSL_').removeprefix('C_').lower()}{v}"
-                    for k, v in cfg.items())
+    return "-".join(
+        f"{k.removeprefix('C_FSL_').removeprefix('C_').lower()}{v}" for k, v in cfg.items()
+    )
 
 
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_fsl(cfg: dict) -> None:
-    harness.run(core="fsl_if", module="test_fsl", parameters=cfg,
-                testcase=["power_on_reset", "stream", "flag_timing", "write_while_full",
-                          "reset_midstream"])
+    harness.run(
+        core="fsl_if",
+        module="test_fsl",
+        parameters=cfg,
+        testcase=["power_on_reset", "stream", "flag_timing", "write_while_full", "reset_midstream"],
+    )
 
 
 @pytest.mark.latency
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_fsl_throughput(cfg: dict) -> None:
-    harness.run(core="fsl_if", module="test_fsl", parameters=cfg,
-                testcase="throughput")
+    harness.run(core="fsl_if", module="test_fsl", parameters=cfg, testcase="throughput")

@@ -73,10 +73,12 @@ class TB(Bench):
         for name in ("OPB_ABus", "OPB_DBus", "Sl_DBus"):
             assert len(getattr(dut, name)) == 32
         assert len(dut.OPB_BE) == 4
-        self.fmt = LineFormat(self.data_bits,
-                              ("odd" if self.odd else "even") if self.use_parity else None)
-        super().__init__(dut, dut.OPB_Clk, round(1e12 / self.clk_freq), start_clock=False,
-                         clock_impl="gpi")
+        self.fmt = LineFormat(
+            self.data_bits, ("odd" if self.odd else "even") if self.use_parity else None
+        )
+        super().__init__(
+            dut, dut.OPB_Clk, round(1e12 / self.clk_freq), start_clock=False, clock_impl="gpi"
+        )
         self.bit_ps = round(1e12 / self.baud)
         self.frame_ps = self.fmt.frame_bits * self.bit_ps
         self.frame_cycles = self.frame_ps / self.period_ps
@@ -84,8 +86,9 @@ class TB(Bench):
         dut.OPB_Rst.value = 1
         dut.RX.value = 1
         self.opb = OpbMaster(dut, dut.OPB_Clk)
-        self.mon = OpbMonitor(dut, dut.OPB_Clk, claims=lambda a: self.base <= a <= self.high,
-                              reset=dut.OPB_Rst)
+        self.mon = OpbMonitor(
+            dut, dut.OPB_Clk, claims=lambda a: self.base <= a <= self.high, reset=dut.OPB_Rst
+        )
         self.line_out = LineDecoder(dut.TX, self.fmt, self.bit_ps)
         self.line_in = LineDriver(dut.RX, self.fmt, self.bit_ps)
         self.irq = IrqMonitor(dut.Interrupt, self.period_ps, self.log)
@@ -138,18 +141,22 @@ class TB(Bench):
 
     async def wait_frames_out(self, n: int, frames: float | None = None) -> None:
         """Until the line decoder has n frames."""
+
         async def _wait():
             while len(self.line_out.frames) < n:
                 await Timer(self.bit_ps, "ps")
             while self.line_out.busy:
                 await Timer(self.bit_ps, "ps")
+
         await self.within_frames(_wait(), frames if frames is not None else n + 4)
 
     async def wait_rx_count(self, n: int, frames: float) -> None:
         """Until RX_OCC >= n, polling once per frame time."""
+
         async def _wait():
             while await self.rd(RX_OCC) < n:
                 await Timer(self.frame_ps // 2, "ps")
+
         await self.within_frames(_wait(), frames)
 
     def cycles(self, ps: int) -> float:
@@ -166,8 +173,14 @@ def rng_for(tb: TB) -> random.Random:
 
 
 def info_word(tb: TB) -> int:
-    return (0x01 << 24 | tb.odd << 13 | tb.use_parity << 12 | tb.data_bits << 8
-            | (tb.rx_depth.bit_length() - 1) << 4 | (tb.tx_depth.bit_length() - 1))
+    return (
+        0x01 << 24
+        | tb.odd << 13
+        | tb.use_parity << 12
+        | tb.data_bits << 8
+        | (tb.rx_depth.bit_length() - 1) << 4
+        | (tb.tx_depth.bit_length() - 1)
+    )
 
 
 # ============================================================================ tests
@@ -181,8 +194,16 @@ async def reset_values(dut) -> None:
     assert int(dut.TX.value) == 1 and int(dut.Interrupt.value) == 0
     assert await tb.stat() == ST_TX_EMPTY
     assert await tb.rd(RX_FIFO) == 0
-    for off, exp in ((RX_OCC, 0), (TX_OCC, 0), (RX_THR, 0), (IRQ_CFG, 0),
-                     (INFO, info_word(tb)), (LINE, LN_RX_LINE), (TX_FIFO, 0), (CTRL, 0)):
+    for off, exp in (
+        (RX_OCC, 0),
+        (TX_OCC, 0),
+        (RX_THR, 0),
+        (IRQ_CFG, 0),
+        (INFO, info_word(tb)),
+        (LINE, LN_RX_LINE),
+        (TX_FIFO, 0),
+        (CTRL, 0),
+    ):
         got = await tb.rd(off)
         assert got == exp, f"register 0x{off:02x} = 0x{got:08x} after reset, expected 0x{exp:08x}"
     await tb.wr(RX_THR, 0xFFFF_1234)
@@ -204,10 +225,17 @@ async def address_decode(dut) -> None:
     tb = TB(dut)
     await tb.reset()
     size = tb.high - tb.base + 1
-    outside = [tb.base - 4, tb.base - 1, tb.high + 1, tb.high + 4, tb.base ^ 0x8000_0000,
-               tb.base + 2 * size, (tb.base + 4) ^ size]
+    outside = [
+        tb.base - 4,
+        tb.base - 1,
+        tb.high + 1,
+        tb.high + 4,
+        tb.base ^ 0x8000_0000,
+        tb.base + 2 * size,
+        (tb.base + 4) ^ size,
+    ]
     for addr in outside:
-        t = await tb.opb.transfer(addr, rnw=False, data=0x41)      # TX FIFO's offset 4
+        t = await tb.opb.transfer(addr, rnw=False, data=0x41)  # TX FIFO's offset 4
         assert t.timeout, f"write of 0x{addr:08x} (outside the range) was acknowledged"
         t = await tb.opb.transfer(addr, rnw=True)
         assert t.timeout, f"read of 0x{addr:08x} (outside the range) was acknowledged"
@@ -259,7 +287,7 @@ async def byte_lanes(dut) -> None:
     await tb.wait_frames_out(1)
     assert [f.data for f in tb.line_out.frames] == [0x5A & tb.data_mask]
     # RX read without lane 0: data masked, not popped; STAT without lane 0: not cleared
-    await tb.line_in.send([0x3C], stop=0)                 # framing error
+    await tb.line_in.send([0x3C], stop=0)  # framing error
     await tb.line_in.idle(2)
     await tb.line_in.send([0x3C & tb.data_mask])
     await tb.wait_rx_count(1, 4)
@@ -292,7 +320,7 @@ async def tx_stream(dut) -> None:
         while i < len(vals):
             room = tb.tx_depth - await tb.rd(TX_OCC)
             if room:
-                await tb.write_burst(vals[i:i + room])
+                await tb.write_burst(vals[i : i + room])
                 i += room
             await Timer(rng.randint(1, 3) * tb.frame_ps, "ps")
 
@@ -310,8 +338,13 @@ async def tx_stream(dut) -> None:
     assert [f.data for f in frames] == burst and all(f.stop_ok and f.parity_ok for f in frames)
     gaps = [tb.cycles(b.start_ps - a.start_ps) for a, b in zip(frames, frames[1:], strict=False)]
     total = tb.cycles(frames[-1].start_ps - frames[0].start_ps)
-    tb.log.info("back-to-back frames: %d, gaps %g..%g clocks, nominal %g",
-                m, min(gaps), max(gaps), tb.frame_cycles)
+    tb.log.info(
+        "back-to-back frames: %d, gaps %g..%g clocks, nominal %g",
+        m,
+        min(gaps),
+        max(gaps),
+        tb.frame_cycles,
+    )
     assert all(abs(g - tb.frame_cycles) <= 1 for g in gaps), (min(gaps), max(gaps))
     assert abs(total - (m - 1) * tb.frame_cycles) <= 1
     tb.finish()
@@ -370,7 +403,7 @@ async def full_duplex(dut, baud_error: float) -> None:
     from_dut = [rng.getrandbits(tb.data_bits) for _ in range(n)]
     use_ext = tb.fmt.parity is None and tb.data_bits == 8
     if use_ext:
-        model_baud = 1e9 / (bit_ns + 0.25)          # int(1e9 / baud) == bit_ns
+        model_baud = 1e9 / (bit_ns + 0.25)  # int(1e9 / baud) == bit_ns
         source = UartSource(dut.RX, baud=model_baud, bits=tb.data_bits)
         sink = UartSink(dut.TX, baud=model_baud, bits=tb.data_bits)
         await source.write(to_dut)
@@ -384,7 +417,7 @@ async def full_duplex(dut, baud_error: float) -> None:
         while i < n:
             room = tb.tx_depth - await tb.rd(TX_OCC)
             if room:
-                await tb.write_burst(from_dut[i:i + room])
+                await tb.write_burst(from_dut[i : i + room])
                 i += room
             await Timer(rng.randint(1, 4) * tb.frame_ps, "ps")
 
@@ -399,9 +432,11 @@ async def full_duplex(dut, baud_error: float) -> None:
     await tb.within_frames(reader(), 2 * n + 20)
     await tb.within_frames(w, n)
     if use_ext:
+
         async def _sink_done():
             while sink.count() < n:
                 await Timer(tb.frame_ps, "ps")
+
         await tb.within_frames(_sink_done(), n + 10)
         out = list(sink.read_nowait())
         assert source.empty()
@@ -411,6 +446,7 @@ async def full_duplex(dut, baud_error: float) -> None:
         async def _decoded():
             while len(decoder.frames) < n:
                 await Timer(tb.frame_ps, "ps")
+
         await tb.within_frames(_decoded(), n + 10)
         assert all(f.stop_ok and f.parity_ok for f in decoder.frames)
         out = [f.data for f in decoder.frames]
@@ -457,7 +493,7 @@ async def fifo_boundaries(dut) -> None:
     st = await tb.stat()
     assert st & ST_TX_FULL and not st & ST_TX_EMPTY, f"STAT 0x{st:02x} at {d} bytes"
     assert await tb.rd(TX_OCC) == d
-    await tb.wr(TX_FIFO, 0xFF)                     # dropped
+    await tb.wr(TX_FIFO, 0xFF)  # dropped
     assert await tb.rd(TX_OCC) == d
     assert await tb.rd(LINE) & LN_TX_DROP
     assert not await tb.rd(LINE) & LN_TX_DROP, "TX_DROP is cleared by reading LINE"
@@ -479,17 +515,17 @@ async def fifo_boundaries(dut) -> None:
         return
     await tb.reset()
     values = [rng.getrandbits(tb.data_bits) for _ in range(d + 1)]
-    await tb.within_frames(tb.line_in.send(values[:d - 1]), d + 2)
+    await tb.within_frames(tb.line_in.send(values[: d - 1]), d + 2)
     await tb.line_in.idle(1)
     assert await tb.rd(RX_OCC) == d - 1
     st = await tb.stat()
     assert st & ST_RX_VALID and not st & ST_RX_FULL, f"STAT 0x{st:02x} at {d - 1} bytes"
-    await tb.line_in.send(values[d - 1:d])
+    await tb.line_in.send(values[d - 1 : d])
     await tb.line_in.idle(1)
     assert await tb.rd(RX_OCC) == d
     st = await tb.stat()
     assert st & ST_RX_FULL and st & ST_RX_VALID and not st & ST_OVERRUN, f"STAT 0x{st:02x}"
-    await tb.line_in.send(values[d:])              # overrun: this byte is lost
+    await tb.line_in.send(values[d:])  # overrun: this byte is lost
     await tb.line_in.idle(1)
     assert await tb.rd(RX_OCC) == d
     st = await tb.stat()
@@ -566,8 +602,9 @@ async def line_errors(dut) -> None:
                 await tb.line_in.send_spiked(value, bit, offset, 0.75 / 16)
             await tb.line_in.idle(1)
             got = await tb.read_rx(await tb.rd(RX_OCC))
-            assert got == [value] * 9, \
+            assert got == [value] * 9, (
                 f"a spike shorter than a sample in bit {bit} changed 0x{value:02x}: {got}"
+            )
             assert await tb.stat() == ST_TX_EMPTY
     tb.finish()
 
@@ -592,7 +629,7 @@ async def error_flags_not_lost(dut) -> None:
         nonlocal seen
         while not sender.done():
             seen += bool(await tb.stat() & ST_FRAME)
-            if rng.random() < 0.5:          # shift the next read by one clock
+            if rng.random() < 0.5:  # shift the next read by one clock
                 await ClockCycles(dut.OPB_Clk, 2)
         seen += bool(await tb.stat() & ST_FRAME)
 
@@ -626,7 +663,7 @@ async def ctrl_register(dut) -> None:
     assert [f.data for f in tb.line_out.frames] == [0x11 & m], "TX FIFO reset"
     assert tb.line_out.frames[0].stop_ok, "the frame on the line is finished"
     await tb.write_burst([0x66, 0x77])
-    await tb.wr(CTRL, CR_IE)                       # no reset bit: bytes stay
+    await tb.wr(CTRL, CR_IE)  # no reset bit: bytes stay
     await tb.wait_frames_out(3)
     assert [f.data for f in tb.line_out.frames] == [x & m for x in (0x11, 0x66, 0x77)]
     # RX FIFO reset; errors survive it
@@ -706,7 +743,7 @@ async def interrupts(dut) -> None:
     t_stop = tb.line_in.sent[-1][1]
     assert 0 < irq.pulses[-1] - t_stop < tb.bit_ps, "threshold pulse at the 4th byte"
     assert await pulses_after(rx_and_idle([0x54, 0x55])) == 0, "threshold already met"
-    await tb.read_rx(3)                                      # 3 left: below
+    await tb.read_rx(3)  # 3 left: below
     assert await pulses_after(rx_and_idle([0x56])) == 1, "threshold reached again"
     assert await pulses_after(tb.wr(RX_THR, 8)) == 0, "RX_OCC 4 < 8"
     assert await pulses_after(tb.wr(RX_THR, 2)) == 1, "threshold lowered below RX_OCC"
@@ -747,8 +784,9 @@ async def interrupts(dut) -> None:
     await sender
     latcher.cancel()
     assert got == values
-    tb.log.info("interrupt-driven receive: %d bytes, %d interrupts", n,
-                len(irq.pulses) - irq_started)
+    tb.log.info(
+        "interrupt-driven receive: %d bytes, %d interrupts", n, len(irq.pulses) - irq_started
+    )
     tb.finish()
 
 
@@ -844,9 +882,9 @@ async def xuartlite_driver(dut) -> None:
     await tb.reset()
     rng = rng_for(tb)
     mask = tb.data_mask
-    await tb.wr(CTRL, CR_IE)                                  # XUartLite_EnableIntr
-    assert await tb.stat() & ST_IE                            # XUartLite_IsIntrEnabled
-    await tb.wr(CTRL, 0)                                      # XUartLite_DisableIntr
+    await tb.wr(CTRL, CR_IE)  # XUartLite_EnableIntr
+    assert await tb.stat() & ST_IE  # XUartLite_IsIntrEnabled
+    await tb.wr(CTRL, 0)  # XUartLite_DisableIntr
     assert not await tb.stat() & ST_IE
     await tb.line_in.send([0x21, 0x22])
     await tb.write_burst([0x23] * 3)
@@ -857,7 +895,7 @@ async def xuartlite_driver(dut) -> None:
     await Timer(2 * tb.frame_ps, "ps")
     tb.line_out.clear()
     msg = b"NCU: XUartLite_SendByte through the buffered OPB UART\r\n"
-    slow_line = tb.frame_cycles > 2000          # the real 115200 setting: a few bytes
+    slow_line = tb.frame_cycles > 2000  # the real 115200 setting: a few bytes
     n = min(len(msg), 12 if slow_line else tb.tx_depth + 8)
     msg = msg[:n]
 
@@ -868,8 +906,7 @@ async def xuartlite_driver(dut) -> None:
     await tb.wait_frames_out(n)
     assert bytes(f.data for f in tb.line_out.frames) == bytes(c & mask for c in msg)
     blocked = polls - n
-    tb.log.info("SendByte of %d bytes: %d STAT polls while full (FIFO %d)", n, blocked,
-                tb.tx_depth)
+    tb.log.info("SendByte of %d bytes: %d STAT polls while full (FIFO %d)", n, blocked, tb.tx_depth)
     if n > tb.tx_depth + 1:
         assert blocked > 0, "SendByte never saw TX full"
     values = [rng.getrandbits(tb.data_bits) for _ in range(6 if slow_line else 24)]
@@ -902,6 +939,7 @@ async def nav_record_stall(dut) -> None:
     for _ in range(epochs):
         t0 = now_ps()
         payload = [rng.getrandbits(8) for _ in range(record)]
+
         async def send_record(payload=payload) -> int:
             return sum([await xuartlite_send_byte(tb, c, cpu_cycles=6) - 1 for c in payload])
 
@@ -912,9 +950,14 @@ async def nav_record_stall(dut) -> None:
     await tb.wait_frames_out(epochs * record, 4 * epoch_ps / tb.frame_ps)
     assert all(f.stop_ok for f in tb.line_out.frames)
     stall_frames = max(busy for _, busy in stalls) / tb.frame_ps
-    tb.log.info("record %d bytes, TX FIFO %d: polls while full per epoch %s, "
-                "write time per epoch up to %.2f frame times", record, tb.tx_depth,
-                [p for p, _ in stalls], stall_frames)
+    tb.log.info(
+        "record %d bytes, TX FIFO %d: polls while full per epoch %s, "
+        "write time per epoch up to %.2f frame times",
+        record,
+        tb.tx_depth,
+        [p for p, _ in stalls],
+        stall_frames,
+    )
     if tb.tx_depth >= record:
         assert all(p == 0 for p, _ in stalls), "stalled although the record fits"
     else:
@@ -938,9 +981,17 @@ async def latency_figures(dut) -> None:
     cfg = f"{tb.clk_freq / 1e6:g} MHz, {tb.baud} baud, {tb.tx_depth}/{tb.rx_depth}"
 
     def rec(name: str, figure: str, value, unit: str, uart_lite="") -> None:
-        figures.record(f"uart_{name}", {"core": CORE, "config": cfg, "figure": figure,
-                                        "value": value, "unit": unit,
-                                        "uart_lite": uart_lite})
+        figures.record(
+            f"uart_{name}",
+            {
+                "core": CORE,
+                "config": cfg,
+                "figure": figure,
+                "value": value,
+                "unit": unit,
+                "uart_lite": uart_lite,
+            },
+        )
 
     # OPB latency, every register, reads and writes
     tb.mon.clear()
@@ -950,6 +1001,7 @@ async def latency_figures(dut) -> None:
         await tb.wr(off, v)
     lat = {t.latency for t in tb.mon.acknowledged()}
     assert lat == {1}, lat
+
     def span(ts) -> float:
         """Bus cycles from the first select to the last acknowledge, inclusive."""
         return tb.cycles(int(ts[-1].ack_ns * 1000) - int(ts[0].start_ns * 1000)) + 1
@@ -965,14 +1017,29 @@ async def latency_figures(dut) -> None:
     recv_span = span(tb.opb.completed[k:])
     tb.log.info("SendByte %g bus cycles, RecvByte %g", send_span, recv_span)
     assert send_span == 4 and recv_span == 4
-    rec("opb_read", "OPB read: select to Sl_xferAck (cycles after the first)", 1, "cycles",
-        "3 (opb_uartlite_core: uart_CS_1, uart_CS_2, xfer_Ack)")
+    rec(
+        "opb_read",
+        "OPB read: select to Sl_xferAck (cycles after the first)",
+        1,
+        "cycles",
+        "3 (opb_uartlite_core: uart_CS_1, uart_CS_2, xfer_Ack)",
+    )
     rec("opb_write", "OPB write: select to Sl_xferAck", 1, "cycles", "3")
     rec("opb_transfer", "OPB transfer length (back to back)", 2, "cycles", "4")
-    rec("send_byte", "XUartLite_SendByte, FIFO not full (STAT read + TX write)", send_span,
-        "bus cycles", "8")
-    rec("recv_byte", "XUartLite_RecvByte, data present (STAT read + RX read)", recv_span,
-        "bus cycles", "8")
+    rec(
+        "send_byte",
+        "XUartLite_SendByte, FIFO not full (STAT read + TX write)",
+        send_span,
+        "bus cycles",
+        "8",
+    )
+    rec(
+        "recv_byte",
+        "XUartLite_RecvByte, data present (STAT read + RX read)",
+        recv_span,
+        "bus cycles",
+        "8",
+    )
     # TX write to start bit
     delays = []
     for _ in range(6):
@@ -986,8 +1053,12 @@ async def latency_figures(dut) -> None:
     tick = tb.clk_freq / (16 * tb.baud)
     tb.log.info("TX write (storing edge) to start bit: %s clocks", delays)
     assert all(0 < d <= tick + 3 for d in delays), delays
-    rec("tx_start", "TX write (edge that stores the byte) to start-bit edge",
-        f"{min(delays):g}..{max(delays):g}", "cycles")
+    rec(
+        "tx_start",
+        "TX write (edge that stores the byte) to start-bit edge",
+        f"{min(delays):g}..{max(delays):g}",
+        "cycles",
+    )
     # RX stop bit to interrupt
     await tb.wr(CTRL, CR_IE)
     rx_lat = []
@@ -1001,11 +1072,14 @@ async def latency_figures(dut) -> None:
     # vote at sample 9 of the stop bit; sample 0 is the first tick after the start edge
     # has passed the synchroniser (2 clocks + up to one tick); then the FIFO write,
     # head register and interrupt register: 3 clocks; +-1 clock of tick jitter
-    tb.log.info("RX stop-bit start to Interrupt: %s clocks (9 ticks = %g)", rx_lat,
-                9 * tick)
+    tb.log.info("RX stop-bit start to Interrupt: %s clocks (9 ticks = %g)", rx_lat, 9 * tick)
     assert all(9 * tick + 4 <= d <= 10 * tick + 6 for d in rx_lat), rx_lat
-    rec("rx_irq", "RX stop-bit start to Interrupt pulse (vote at sample 9)",
-        f"{min(rx_lat):g}..{max(rx_lat):g}", "cycles")
+    rec(
+        "rx_irq",
+        "RX stop-bit start to Interrupt pulse (vote at sample 9)",
+        f"{min(rx_lat):g}..{max(rx_lat):g}",
+        "cycles",
+    )
     await tb.wr(CTRL, 0)
     # sustained TX throughput
     n = int(os.environ.get("UART_THROUGHPUT_BYTES", "300"))
@@ -1019,7 +1093,7 @@ async def latency_figures(dut) -> None:
             occ = await tb.rd(TX_OCC)
             if occ <= chunk:
                 k = min(tb.tx_depth - occ, n - i)
-                await tb.write_burst(values[i:i + k])
+                await tb.write_burst(values[i : i + k])
                 i += k
             await Timer(chunk // 2 * tb.frame_ps, "ps")
 
@@ -1031,51 +1105,104 @@ async def latency_figures(dut) -> None:
     rate = (n - 1) / span_s
     limit = tb.baud / tb.fmt.frame_bits
     gaps = [tb.cycles(b.start_ps - a.start_ps) for a, b in zip(frames, frames[1:], strict=False)]
-    tb.log.info("TX throughput: %d frames, %.3f bytes/s, line limit %.3f (%+.4f%%), "
-                "frame gaps %g..%g clocks", n, rate, limit, 100 * (rate / limit - 1),
-                min(gaps), max(gaps))
+    tb.log.info(
+        "TX throughput: %d frames, %.3f bytes/s, line limit %.3f (%+.4f%%), "
+        "frame gaps %g..%g clocks",
+        n,
+        rate,
+        limit,
+        100 * (rate / limit - 1),
+        min(gaps),
+        max(gaps),
+    )
     assert abs(rate / limit - 1) <= 0.005, "goal: within 0.5% of the line limit"
     # uart_baud_gen's mean rate is exact: only the +-1 clock of the last tick remains
     assert abs(rate / limit - 1) <= 2 / (tb.frame_cycles * (n - 1)), "rate not exact"
     assert max(gaps) <= tb.frame_cycles + 1, "idle time between frames"
-    rec("tx_throughput", f"sustained TX throughput, {n} bytes, FIFO refilled at 1/4",
-        round(rate, 3), "bytes/s", "11574 (27-clock divider, +0.47%)")
-    rec("tx_throughput_error", "TX throughput vs line limit", round(100 * (rate / limit - 1), 4),
-        "%", "+0.47")
+    rec(
+        "tx_throughput",
+        f"sustained TX throughput, {n} bytes, FIFO refilled at 1/4",
+        round(rate, 3),
+        "bytes/s",
+        "11574 (27-clock divider, +0.47%)",
+    )
+    rec(
+        "tx_throughput_error",
+        "TX throughput vs line limit",
+        round(100 * (rate / limit - 1), 4),
+        "%",
+        "+0.47",
+    )
     tb.finish()
 
 
 # ============================================================================ pytest
-FAST = {"C_CLK_FREQ": 50_000_000, "C_BAUDRATE": 781_250}      # 4 clocks per 16x sample
+FAST = {"C_CLK_FREQ": 50_000_000, "C_BAUDRATE": 781_250}  # 4 clocks per 16x sample
 BASE = {"C_BASEADDR": 0x4060_0000, "C_HIGHADDR": 0x4060_FFFF}
 CONFIGS = {
     "lite16": {**BASE, **FAST, "C_TX_FIFO_DEPTH": 16, "C_RX_FIFO_DEPTH": 16},
     # 7O1, the smallest range, a fractional divider: 50e6 / (16 * 720000) = 4.34
-    "deep256": {"C_BASEADDR": 0x7E40_0040, "C_HIGHADDR": 0x7E40_007F,
-                "C_CLK_FREQ": 50_000_000, "C_BAUDRATE": 720_000, "C_DATA_BITS": 7,
-                "C_USE_PARITY": 1, "C_ODD_PARITY": 1,
-                "C_TX_FIFO_DEPTH": 256, "C_RX_FIFO_DEPTH": 256},
-    "deep4096": {**BASE, **FAST, "C_DATA_BITS": 5, "C_USE_PARITY": 1, "C_ODD_PARITY": 0,
-                 "C_TX_FIFO_DEPTH": 4096, "C_RX_FIFO_DEPTH": 4096},
-    "real115200": {**BASE, "C_CLK_FREQ": 50_000_000, "C_BAUDRATE": 115_200,
-                   "C_TX_FIFO_DEPTH": 256, "C_RX_FIFO_DEPTH": 256},
+    "deep256": {
+        "C_BASEADDR": 0x7E40_0040,
+        "C_HIGHADDR": 0x7E40_007F,
+        "C_CLK_FREQ": 50_000_000,
+        "C_BAUDRATE": 720_000,
+        "C_DATA_BITS": 7,
+        "C_USE_PARITY": 1,
+        "C_ODD_PARITY": 1,
+        "C_TX_FIFO_DEPTH": 256,
+        "C_RX_FIFO_DEPTH": 256,
+    },
+    "deep4096": {
+        **BASE,
+        **FAST,
+        "C_DATA_BITS": 5,
+        "C_USE_PARITY": 1,
+        "C_ODD_PARITY": 0,
+        "C_TX_FIFO_DEPTH": 4096,
+        "C_RX_FIFO_DEPTH": 4096,
+    },
+    "real115200": {
+        **BASE,
+        "C_CLK_FREQ": 50_000_000,
+        "C_BAUDRATE": 115_200,
+        "C_TX_FIFO_DEPTH": 256,
+        "C_RX_FIFO_DEPTH": 256,
+    },
 }
-FUNCTIONAL = ["reset_values", "address_decode", "byte_lanes", "tx_stream", "rx_stream",
-              "full_duplex", "fifo_boundaries", "line_errors", "error_flags_not_lost",
-              "ctrl_register", "interrupts",
-              "reset_during_frame", "xuartlite_driver", "nav_record_stall"]
+FUNCTIONAL = [
+    "reset_values",
+    "address_decode",
+    "byte_lanes",
+    "tx_stream",
+    "rx_stream",
+    "full_duplex",
+    "fifo_boundaries",
+    "line_errors",
+    "error_flags_not_lost",
+    "ctrl_register",
+    "interrupts",
+    "reset_during_frame",
+    "xuartlite_driver",
+    "nav_record_stall",
+]
 TESTS = {
     "lite16": FUNCTIONAL,
     "deep256": FUNCTIONAL,
-    "deep4096": ["reset_values", "address_decode", "tx_stream", "rx_stream",
-                 "fifo_boundaries", "line_errors"],
+    "deep4096": [
+        "reset_values",
+        "address_decode",
+        "tx_stream",
+        "rx_stream",
+        "fifo_boundaries",
+        "line_errors",
+    ],
     "real115200": ["reset_values", "xuartlite_driver"],
 }
 
 
 def _run(cfg: str, tests: list[str]) -> None:
-    harness.run(core=CORE, module="test_uart",
-                parameters=CONFIGS[cfg], testcase=tests)
+    harness.run(core=CORE, module="test_uart", parameters=CONFIGS[cfg], testcase=tests)
 
 
 @pytest.mark.parametrize("cfg", list(TESTS), ids=list(TESTS))

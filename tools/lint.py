@@ -65,9 +65,10 @@ def lint_hdl() -> int:
             continue
         seen.add((label, top))  # type: ignore[arg-type]
         files = [str(p) for p in verilog]
-        for tool, cmd in (("verilator", [*VERILATOR, "--top-module", top,
-                                         *map(str, vlt), *files]),
-                          ("iverilog", [*IVERILOG, "-s", top, *files])):
+        for tool, cmd in (
+            ("verilator", [*VERILATOR, "--top-module", top, *map(str, vlt), *files]),
+            ("iverilog", [*IVERILOG, "-s", top, *files]),
+        ):
             out = _run(cmd)
             if out:
                 print(f"{tool}: {label}\n{out}")
@@ -83,9 +84,11 @@ def lint_hdl() -> int:
 def lint_python() -> int:
     failures = 0
     py = sys.executable
-    for label, cmd in (("ruff check", [py, "-m", "ruff", "check", "--quiet", "."]),
-                       ("ruff format", [py, "-m", "ruff", "format", "--check", "--quiet", "."]),
-                       ("mypy", [py, "-m", "mypy", "--no-error-summary", "sw/ncu"])):
+    for label, cmd in (
+        ("ruff check", [py, "-m", "ruff", "check", "--quiet", "."]),
+        ("ruff format", [py, "-m", "ruff", "format", "--check", "--quiet", "."]),
+        ("mypy", [py, "-m", "mypy", "--no-error-summary", "sw/ncu"]),
+    ):
         out = _run(cmd)
         if out:
             print(f"{label}:\n{out}")

@@ -29,14 +29,16 @@ class Bench:
     low (first rising edge after half a period) unless `start_clock` is False (a bench
     whose wrapper clocks itself); `within` bounds every wait."""
 
-    def __init__(self, dut, clk, period_ps: int, *, start_clock: bool = True,
-                 clock_impl: str | None = None) -> None:
+    def __init__(
+        self, dut, clk, period_ps: int, *, start_clock: bool = True, clock_impl: str | None = None
+    ) -> None:
         self.dut = dut
         self.log = dut._log
         self.clk = clk
         self.period_ps = int(period_ps)
-        self.clock = Clock(clk, self.period_ps, unit="ps",
-                           **({"impl": clock_impl} if clock_impl else {}))
+        self.clock = Clock(
+            clk, self.period_ps, unit="ps", **({"impl": clock_impl} if clock_impl else {})
+        )
         if start_clock:
             self.clock.start(start_high=False)
 

@@ -30,8 +30,11 @@ RESULTS = "bulk_results.hex"
 
 def read_memh(path: str | Path) -> list[int]:
     """The words of a $writememh file (comments and address lines skipped)."""
-    return [int(line.split()[0], 16) for line in Path(path).read_text().splitlines()
-            if line.strip() and not line.lstrip().startswith(("//", "@"))]
+    return [
+        int(line.split()[0], 16)
+        for line in Path(path).read_text().splitlines()
+        if line.strip() and not line.lstrip().startswith(("//", "@"))
+    ]
 
 
 class BulkBench(Bench):
@@ -58,8 +61,9 @@ class BulkBench(Bench):
         await FallingEdge(self.dut.clk)
         self.dut.rst.value = 0
 
-    async def bulk(self, fields: Sequence[tuple[np.ndarray, int]],
-                   gaps: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    async def bulk(
+        self, fields: Sequence[tuple[np.ndarray, int]], gaps: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Run vectors through the wrapper's memory: vector i is the concatenation of
         fields[k][0][i], each written with fields[k][1] hex digits (most significant
         first), offered after gaps[i] idle clocks (none if gaps is None). Returns
@@ -79,22 +83,24 @@ class BulkBench(Bench):
             await FallingEdge(d.clk)
             d.count.value = hi - lo
             if self.free_clock:
-                self.clock.stop()              # clk stays low: free_clk takes over
+                self.clock.stop()  # clk stays low: free_clk takes over
             d.go.value = 1
             bound = int(gaps[lo:hi].sum()) + (hi - lo) * (self.rate + 1) + 100 * self.latency
             await self.within(RisingEdge(d.done), bound + 100)
             d.go.value = 0
             if self.free_clock:
-                await Timer(self.period_ns, unit="ns")   # free_clk ends low within a period
+                await Timer(self.period_ns, unit="ns")  # free_clk ends low within a period
                 self.clock.start(start_high=False)
-            await ClockCycles(d.clk, 2)             # done clears
+            await ClockCycles(d.clk, 2)  # done clears
             w = np.array(read_memh(RESULTS), dtype=np.uint64)
             assert len(w) == hi - lo, f"{len(w)} results for {hi - lo} vectors"
             res[lo:hi] = (w & np.uint64(0xFFFFFFFF)).astype(np.uint32)
             flg[lo:hi] = ((w >> np.uint64(32)) & np.uint64(0x1F)).astype(np.uint8)
             lat = (w >> np.uint64(48)).astype(np.int64)
             wrong = np.flatnonzero(lat != self.latency)
-            assert len(wrong) == 0, (f"{len(wrong)} results not at latency {self.latency}: "
-                                     f"first at vector {lo + wrong[0]}: {lat[wrong[0]]}")
+            assert len(wrong) == 0, (
+                f"{len(wrong)} results not at latency {self.latency}: "
+                f"first at vector {lo + wrong[0]}: {lat[wrong[0]]}"
+            )
             assert int(d.extra.value) == 0, f"{int(d.extra.value)} results without an operation"
         return res, flg

@@ -90,8 +90,9 @@ class FslSource:
     on real hardware) instead of being retried.
     """
 
-    def __init__(self, clk, data, control, write, full, *, name: str = "fsl_source",
-                 honour_full: bool = True) -> None:
+    def __init__(
+        self, clk, data, control, write, full, *, name: str = "fsl_source", honour_full: bool = True
+    ) -> None:
         self.clk, self.data, self.control, self.write, self.full = clk, data, control, write, full
         self.name = name
         self.honour_full = honour_full
@@ -99,8 +100,8 @@ class FslSource:
         self._pause: PauseGen = None
         self._idle = Event()
         self._idle.set()
-        self.sent: list[FslWord] = []      # accepted words, with their edge times
-        self.dropped: list[FslWord] = []   # written while full (honour_full=False only)
+        self.sent: list[FslWord] = []  # accepted words, with their edge times
+        self.dropped: list[FslWord] = []  # written while full (honour_full=False only)
         self._callbacks: list[Callable[[FslWord], None]] = []
         self.write.value = 0
         self.data.value = 0
@@ -159,7 +160,7 @@ class FslSource:
             self.write.value = int(drive)
             await RisingEdge(self.clk)
             if drive:
-                if self._queue and self._queue[0] is word:   # clear() may have run
+                if self._queue and self._queue[0] is word:  # clear() may have run
                     self._queue.popleft()
                 moved = FslWord(word.data, word.control, get_sim_time(unit="ns"))
                 if full:
@@ -291,7 +292,7 @@ class KernelBench(Bench):
         await ClockCycles(self.dut.clk, cycles)
         await FallingEdge(self.dut.clk)
         self.dut.rst.value = 0
-        for _ in range(POR_CYCLES + 4):          # a power-on reset may still run
+        for _ in range(POR_CYCLES + 4):  # a power-on reset may still run
             if not int(self.dut.k_rst.value):
                 break
             await FallingEdge(self.dut.clk)
@@ -312,9 +313,11 @@ class FslPort:
     def __init__(self, dut, prefix: str, clk) -> None:
         self.clk = clk
         self.m_data, self.m_control, self.m_write, self.m_full = _bus(
-            dut, prefix + "M_", ["Data", "Control", "Write", "Full"])
+            dut, prefix + "M_", ["Data", "Control", "Write", "Full"]
+        )
         self.s_data, self.s_control, self.s_read, self.s_exists = _bus(
-            dut, prefix + "S_", ["Data", "Control", "Read", "Exists"])
+            dut, prefix + "S_", ["Data", "Control", "Read", "Exists"]
+        )
         self.m_write.value = 0
         self.m_data.value = 0
         self.m_control.value = 0
@@ -329,7 +332,7 @@ class FslPort:
         driven = False
         while queue or driven:
             await FallingEdge(self.clk)
-            if driven:                      # the word driven last cycle moved at the edge
+            if driven:  # the word driven last cycle moved at the edge
                 queue.popleft()
                 self.words_put += 1
                 driven = False
@@ -351,7 +354,7 @@ class FslPort:
         while True:
             await FallingEdge(self.clk)
             now = get_sim_time(unit="ns")
-            if pending is not None:         # popped at the rising edge just past
+            if pending is not None:  # popped at the rising edge just past
                 words.append(FslWord(pending[0], pending[1], now))
                 self.words_got += 1
                 pending = None

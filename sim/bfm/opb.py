@@ -73,8 +73,11 @@ class OpbTransfer:
 
     def __repr__(self) -> str:
         kind = "read" if self.rnw else "write"
-        data = f"-> 0x{self.rdata:08x}" if self.rnw and self.rdata is not None else \
-            f"0x{self.wdata:08x}"
+        data = (
+            f"-> 0x{self.rdata:08x}"
+            if self.rnw and self.rdata is not None
+            else f"0x{self.wdata:08x}"
+        )
         end = "timeout" if self.timeout else f"ack@{self.latency}"
         return f"OpbTransfer({kind} 0x{self.addr:08x} be={self.be:x} {data} {end})"
 
@@ -106,8 +109,16 @@ class OpbMaster:
     other back to back). `read` / `write` raise `OpbTimeout` when nothing acknowledges;
     `transfer` returns the `OpbTransfer` with `timeout` set instead."""
 
-    def __init__(self, dut, clk, *, prefix: str = "OPB_", slave_prefix: str = "Sl_",
-                 timeout_cycles: int = OPB_TIMEOUT_CYCLES, name: str = "opb_master") -> None:
+    def __init__(
+        self,
+        dut,
+        clk,
+        *,
+        prefix: str = "OPB_",
+        slave_prefix: str = "Sl_",
+        timeout_cycles: int = OPB_TIMEOUT_CYCLES,
+        name: str = "opb_master",
+    ) -> None:
         self.clk = clk
         self.name = name
         self.log = dut._log
@@ -132,14 +143,14 @@ class OpbMaster:
     # -------------------------------------------------------------- API
     def submit(self, addr: int, *, rnw: bool, data: int = 0, be: int = 0xF) -> OpbTransfer:
         """Queue a transfer and return at once; `await t.done.wait()` for its end."""
-        t = OpbTransfer(addr=addr & 0xFFFFFFFF, rnw=rnw, be=be & 0xF,
-                        wdata=0 if rnw else data & 0xFFFFFFFF)
+        t = OpbTransfer(
+            addr=addr & 0xFFFFFFFF, rnw=rnw, be=be & 0xF, wdata=0 if rnw else data & 0xFFFFFFFF
+        )
         self._queue.append(t)
         self._wake.set()
         return t
 
-    async def transfer(self, addr: int, *, rnw: bool, data: int = 0,
-                       be: int = 0xF) -> OpbTransfer:
+    async def transfer(self, addr: int, *, rnw: bool, data: int = 0, be: int = 0xF) -> OpbTransfer:
         t = self.submit(addr, rnw=rnw, data=data, be=be)
         await t.done.wait()
         return t
@@ -188,7 +199,7 @@ class OpbMaster:
         t.done.set()
 
     async def _run(self) -> None:
-        released = True      # the bus is idle (no transfer, nothing held)
+        released = True  # the bus is idle (no transfer, nothing held)
         while True:
             if released and self._active is None and not self._queue:
                 self._wake.clear()
@@ -203,10 +214,10 @@ class OpbMaster:
                         t.rdata = _int(self.sl_dbus)
                     t.err = bool(_int(self.sl_err))
                     t.ack_ns = get_sim_time(unit="ns")
-                    self._finish(t)      # the bus is held through the coming edge
+                    self._finish(t)  # the bus is held through the coming edge
                     continue
                 if _int(self.sl_tout):
-                    t.latency = 0        # a slave suppresses the timeout: count again
+                    t.latency = 0  # a slave suppresses the timeout: count again
                     continue
                 if cycle >= self.timeout_cycles:
                     t.timeout = True
@@ -245,10 +256,20 @@ class OpbMonitor:
     violations (the first `max_report` are logged). Cycles with `reset` = 1 are not
     checked (slave outputs are undefined until the reset has acted)."""
 
-    def __init__(self, dut, clk, *, claims: Callable[[int], bool],
-                 reset=None, prefix: str = "OPB_", slave_prefix: str = "Sl_",
-                 max_latency: int = OPB_MAX_ACK_LATENCY, allow_retry: bool = False,
-                 max_report: int = 20, name: str = "opb_monitor") -> None:
+    def __init__(
+        self,
+        dut,
+        clk,
+        *,
+        claims: Callable[[int], bool],
+        reset=None,
+        prefix: str = "OPB_",
+        slave_prefix: str = "Sl_",
+        max_latency: int = OPB_MAX_ACK_LATENCY,
+        allow_retry: bool = False,
+        max_report: int = 20,
+        name: str = "opb_monitor",
+    ) -> None:
         self.clk = clk
         self.claims = claims
         self.reset = reset
@@ -289,24 +310,36 @@ class OpbMonitor:
             self.log.error("%s: %s", self.name, msg)
 
     def _outputs(self) -> list[int]:
-        return [_int(s, -1) for s in (self.sl_dbus, self.sl_ack, self.sl_err, self.sl_retry,
-                                      self.sl_tout)]
+        return [
+            _int(s, -1)
+            for s in (self.sl_dbus, self.sl_ack, self.sl_err, self.sl_retry, self.sl_tout)
+        ]
 
     async def _run(self) -> None:
         cur: OpbTransfer | None = None
         prev_ack = 0
         tout_seen = False
         late_reported = False
-        changes = [s.value_change for s in (self.select, self.sl_ack, self.sl_dbus,
-                                            self.sl_err, self.sl_retry, self.sl_tout)]
+        changes = [
+            s.value_change
+            for s in (
+                self.select,
+                self.sl_ack,
+                self.sl_dbus,
+                self.sl_err,
+                self.sl_retry,
+                self.sl_tout,
+            )
+        ]
         await RisingEdge(self.clk)
         while True:
-            quiet = cur is None and not _int(self.select) and not any(self._outputs()) \
-                and not prev_ack
+            quiet = (
+                cur is None and not _int(self.select) and not any(self._outputs()) and not prev_ack
+            )
             if quiet:
                 await First(*changes)
                 await ReadOnly()
-                if _int(self.clk):          # changed at a rising edge: sample mid-cycle
+                if _int(self.clk):  # changed at a rising edge: sample mid-cycle
                     await FallingEdge(self.clk)
                     await ReadOnly()
             else:
@@ -325,9 +358,14 @@ class OpbMonitor:
             if cur is not None:
                 cur.latency = (cur.latency or 0) + 1
             elif sel:
-                cur = OpbTransfer(addr=_int(self.abus), rnw=bool(_int(self.rnw)),
-                                  be=_int(self.be), wdata=_int(self.dbus), latency=0,
-                                  start_ns=now)
+                cur = OpbTransfer(
+                    addr=_int(self.abus),
+                    rnw=bool(_int(self.rnw)),
+                    be=_int(self.be),
+                    wdata=_int(self.dbus),
+                    latency=0,
+                    start_ns=now,
+                )
                 tout_seen = False
                 late_reported = False
             if ack and prev_ack:
@@ -348,16 +386,21 @@ class OpbMonitor:
             elif ack and cur is not None:
                 lat = cur.latency or 0
                 if not self.claims(cur.addr):
-                    self._error(f"{now:g} ns: acknowledge of 0x{cur.addr:08x}, outside the "
-                                "slave's range")
+                    self._error(
+                        f"{now:g} ns: acknowledge of 0x{cur.addr:08x}, outside the slave's range"
+                    )
                 if lat > self.max_latency and not tout_seen:
-                    self._error(f"{now:g} ns: {cur!r}: acknowledge in cycle {lat} "
-                                f"(> {self.max_latency}) without Sl_toutSup")
+                    self._error(
+                        f"{now:g} ns: {cur!r}: acknowledge in cycle {lat} "
+                        f"(> {self.max_latency}) without Sl_toutSup"
+                    )
                 if cur.rnw:
                     stray = dbus & ~lane_mask(cur.be) & 0xFFFFFFFF
                     if stray:
-                        self._error(f"{now:g} ns: read of 0x{cur.addr:08x} be={cur.be:x}: "
-                                    f"data 0x{dbus:08x} on disabled byte lanes")
+                        self._error(
+                            f"{now:g} ns: read of 0x{cur.addr:08x} be={cur.be:x}: "
+                            f"data 0x{dbus:08x} on disabled byte lanes"
+                        )
                     cur.rdata = dbus
                 elif dbus:
                     self._error(f"{now:g} ns: write acknowledge with Sl_DBus = 0x{dbus:08x}")
@@ -367,26 +410,37 @@ class OpbMonitor:
                 cur = None
             elif cur is not None:
                 lat = cur.latency or 0
-                if not sel:                 # dropped without an acknowledge (timeout)
+                if not sel:  # dropped without an acknowledge (timeout)
                     cur.timeout = True
                     cur.latency = None
                     if self.claims(cur.addr):
-                        self._error(f"{now:g} ns: {cur!r}: address of this slave not "
-                                    "acknowledged")
+                        self._error(f"{now:g} ns: {cur!r}: address of this slave not acknowledged")
                     self.transfers.append(cur)
                     cur = None
-                elif lat > self.max_latency and not tout_seen and not late_reported \
-                        and self.claims(cur.addr):
+                elif (
+                    lat > self.max_latency
+                    and not tout_seen
+                    and not late_reported
+                    and self.claims(cur.addr)
+                ):
                     late_reported = True
-                    self._error(f"{now:g} ns: {cur!r}: no acknowledge within "
-                                f"{self.max_latency} cycles")
+                    self._error(
+                        f"{now:g} ns: {cur!r}: no acknowledge within {self.max_latency} cycles"
+                    )
             prev_ack = ack
 
     def assert_clean(self, min_transfers: int = 1) -> None:
-        self.log.info("%s: %d transfers checked (%d acknowledged), %d cycles, %d violations",
-                      self.name, self.checked, len(self.acknowledged()), self.cycles_checked,
-                      len(self.errors))
-        assert not self.errors, f"{self.name}: {len(self.errors)} OPB protocol violations, " \
-            f"first: {self.errors[0]}"
-        assert self.checked >= min_transfers, \
+        self.log.info(
+            "%s: %d transfers checked (%d acknowledged), %d cycles, %d violations",
+            self.name,
+            self.checked,
+            len(self.acknowledged()),
+            self.cycles_checked,
+            len(self.errors),
+        )
+        assert not self.errors, (
+            f"{self.name}: {len(self.errors)} OPB protocol violations, first: {self.errors[0]}"
+        )
+        assert self.checked >= min_transfers, (
             f"{self.name}: only {self.checked} transfers checked (expected >= {min_transfers})"
+        )

@@ -16,8 +16,15 @@ class Scoreboard:
     mismatches; `assert_done()` fails on any mismatch, on expected items that never
     came, and when nothing was checked."""
 
-    def __init__(self, name: str, log, *, compare: Callable[[object, object], bool] | None = None,
-                 fmt: Callable[[object], str] = repr, max_report: int = 20) -> None:
+    def __init__(
+        self,
+        name: str,
+        log,
+        *,
+        compare: Callable[[object, object], bool] | None = None,
+        fmt: Callable[[object], str] = repr,
+        max_report: int = 20,
+    ) -> None:
         self.name, self.log = name, log
         self.compare = compare or (lambda exp, act: exp == act)
         self.fmt = fmt
@@ -52,8 +59,13 @@ class Scoreboard:
         if not self.compare(exp, actual):
             self.errors += 1
             if self.errors <= self.max_report:
-                self.log.error("%s: item %d: expected %s, got %s", self.name, self.checked - 1,
-                               self.fmt(exp), self.fmt(actual))
+                self.log.error(
+                    "%s: item %d: expected %s, got %s",
+                    self.name,
+                    self.checked - 1,
+                    self.fmt(exp),
+                    self.fmt(actual),
+                )
         if not self.expected:
             self._done.set()
 
@@ -62,8 +74,13 @@ class Scoreboard:
         await self._done.wait()
 
     def assert_done(self) -> None:
-        self.log.info("%s: %d checked, %d mismatches, %d pending", self.name, self.checked,
-                      self.errors, len(self.expected))
+        self.log.info(
+            "%s: %d checked, %d mismatches, %d pending",
+            self.name,
+            self.checked,
+            self.errors,
+            len(self.expected),
+        )
         assert self.errors == 0, f"{self.name}: {self.errors} mismatches in {self.checked} checks"
         assert not self.expected, f"{self.name}: {len(self.expected)} expected items never came"
         assert self.checked > 0, f"{self.name}: nothing was checked"

@@ -25,7 +25,7 @@ class LineFormat:
     """Frame format: 1 start bit, `data_bits` LSB first, optional parity, 1 stop bit."""
 
     data_bits: int = 8
-    parity: str | None = None        # None, "even" or "odd"
+    parity: str | None = None  # None, "even" or "odd"
 
     @property
     def frame_bits(self) -> int:
@@ -68,7 +68,7 @@ class LineDecoder:
         self.frames: list[Frame] = []
         self.callbacks: list = []
         self.busy = False
-        self.starts: list[int] = []     # every falling edge that began a frame (ps)
+        self.starts: list[int] = []  # every falling edge that began a frame (ps)
         self._started = Event()
         self._task = cocotb.start_soon(self._run())
 
@@ -98,12 +98,13 @@ class LineDecoder:
                 samples.append(int(self.signal.value))
             self.busy = False
             if samples[0] != 0:
-                continue                # a glitch, not a start bit
-            data = sum(b << i for i, b in enumerate(samples[1:1 + f.data_bits]))
+                continue  # a glitch, not a start bit
+            data = sum(b << i for i, b in enumerate(samples[1 : 1 + f.data_bits]))
             parity_ok = True
             if f.parity is not None:
-                parity_ok = samples[1 + f.data_bits] == parity_bit(data, f.data_bits,
-                                                                    f.parity == "odd")
+                parity_ok = samples[1 + f.data_bits] == parity_bit(
+                    data, f.data_bits, f.parity == "odd"
+                )
             frame = Frame(data, parity_ok, samples[-1] == 1, t0)
             self.frames.append(frame)
             for fn in self.callbacks:
@@ -120,11 +121,18 @@ class LineDriver:
 
     def __init__(self, signal, fmt: LineFormat, bit_ps: int) -> None:
         self.signal, self.fmt, self.bit_ps = signal, fmt, bit_ps
-        self.sent: list[tuple[int, int]] = []     # (value, stop-bit start in ps)
+        self.sent: list[tuple[int, int]] = []  # (value, stop-bit start in ps)
         signal.value = 1
 
-    async def send(self, values, *, bit_ps: int | None = None, bad_parity: bool = False,
-                   stop: int = 1, gap_bits: float = 0.0) -> None:
+    async def send(
+        self,
+        values,
+        *,
+        bit_ps: int | None = None,
+        bad_parity: bool = False,
+        stop: int = 1,
+        gap_bits: float = 0.0,
+    ) -> None:
         """Frames back to back (plus `gap_bits` of idle after each)."""
         bit = bit_ps or self.bit_ps
         t = now_ps()

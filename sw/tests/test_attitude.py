@@ -7,8 +7,7 @@ from ncu import attitude as at
 
 
 def _random_euler(rng, n):
-    return (rng.uniform(-np.pi, np.pi, n), rng.uniform(-1.5, 1.5, n),
-            rng.uniform(-np.pi, np.pi, n))
+    return (rng.uniform(-np.pi, np.pi, n), rng.uniform(-1.5, 1.5, n), rng.uniform(-np.pi, np.pi, n))
 
 
 def test_euler_dcm_quaternion_round_trips():
@@ -24,7 +23,7 @@ def test_euler_dcm_quaternion_round_trips():
     q = at.quat_from_euler(r, p, y)
     assert np.max(np.abs(at.dcm_from_quat(q) - c)) < 1e-12
     q2 = at.quat_from_dcm(c)
-    assert np.max(np.abs(np.abs(np.sum(q2 * q, axis=-1)) - 1.0)) < 1e-12   # same rotation
+    assert np.max(np.abs(np.abs(np.sum(q2 * q, axis=-1)) - 1.0)) < 1e-12  # same rotation
     assert np.max(np.abs(at.dcm_from_quat(q2) - c)) < 1e-12
     # one attitude at a time (the fast paths) gives the same
     assert np.allclose(at.dcm_from_quat(q[7]), c[7], atol=1e-15)
@@ -33,20 +32,20 @@ def test_euler_dcm_quaternion_round_trips():
 
 
 def test_euler_convention_body_y_is_forward_azimuth_clockwise():
-    c = at.dcm_from_euler(0.0, 0.0, np.radians(90.0))        # heading east
+    c = at.dcm_from_euler(0.0, 0.0, np.radians(90.0))  # heading east
     assert c @ [0, 1, 0] == pytest.approx([1, 0, 0], abs=1e-12)
-    c = at.dcm_from_euler(0.0, np.radians(10.0), 0.0)         # nose up
+    c = at.dcm_from_euler(0.0, np.radians(10.0), 0.0)  # nose up
     assert (c @ [0, 1, 0])[2] == pytest.approx(np.sin(np.radians(10)))
-    c = at.dcm_from_euler(np.radians(10.0), 0.0, 0.0)         # right side down
+    c = at.dcm_from_euler(np.radians(10.0), 0.0, 0.0)  # right side down
     assert (c @ [1, 0, 0])[2] == pytest.approx(-np.sin(np.radians(10)))
 
 
 def test_rotation_vector_and_quaternion_update():
     rng = np.random.default_rng(2)
     th = rng.normal(0, 1, (50, 3))
-    th *= (rng.uniform(0, 3.0, 50) / np.linalg.norm(th, axis=1))[:, None]   # angles < pi
+    th *= (rng.uniform(0, 3.0, 50) / np.linalg.norm(th, axis=1))[:, None]  # angles < pi
     assert np.allclose(at.rotvec_from_quat(at.quat_from_rotvec(th)), th, atol=1e-12)
-    assert np.allclose(at.dcm_from_rotvec(th[3]) @ th[3], th[3])            # the axis stays
+    assert np.allclose(at.dcm_from_rotvec(th[3]) @ th[3], th[3])  # the axis stays
     # constant body rate: n steps of the update equal one rotation by the total angle
     w = np.array([0.1, -0.2, 0.3])
     q = at.quat_from_euler(0.1, 0.2, 0.3)

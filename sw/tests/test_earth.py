@@ -19,7 +19,7 @@ def test_gravity_equator_and_poles_match_somigliana():
 def test_gravity_decreases_with_height_at_the_free_air_gradient():
     lat = np.radians(44.23)
     grad = (earth.gravity(lat, 1000.0) - earth.gravity(lat, 0.0)) / 1000.0
-    assert grad == pytest.approx(-3.086e-6, rel=0.01)    # free-air gradient 0.3086 mGal/m
+    assert grad == pytest.approx(-3.086e-6, rel=0.01)  # free-air gradient 0.3086 mGal/m
 
 
 def test_radii_closed_forms():
@@ -27,12 +27,12 @@ def test_radii_closed_forms():
     assert n == pytest.approx(earth.A, abs=1e-6)
     assert m == pytest.approx(earth.A * (1 - earth.E2), abs=1e-6)
     m, n = earth.radii(np.pi / 2)
-    polar = earth.A / np.sqrt(1 - earth.E2)          # a^2 / b
+    polar = earth.A / np.sqrt(1 - earth.E2)  # a^2 / b
     assert m == pytest.approx(polar, abs=1e-6) and n == pytest.approx(polar, abs=1e-6)
-    assert polar == pytest.approx(earth.A ** 2 / earth.B, rel=1e-12)
+    assert polar == pytest.approx(earth.A**2 / earth.B, rel=1e-12)
     lat = np.radians(np.arange(-89, 90, 7.0))
     m, n = earth.radii(lat)
-    assert np.all(m <= n + 1e-6)                     # meridian radius never exceeds N
+    assert np.all(m <= n + 1e-6)  # meridian radius never exceeds N
 
 
 def test_ecef_round_trip_and_enu():
@@ -48,7 +48,7 @@ def test_ecef_round_trip_and_enu():
     lat0, lon0, h0 = np.radians(44.23), np.radians(-76.49), 93.0
     m, _ = earth.radii(lat0)
     enu = earth.enu_offset(lat0 + 100.0 / (m + h0), lon0, h0, lat0, lon0, h0)
-    assert enu == pytest.approx([0.0, 100.0, -100.0 ** 2 / (2 * (m + h0))], abs=2e-4)
+    assert enu == pytest.approx([0.0, 100.0, -(100.0**2) / (2 * (m + h0))], abs=2e-4)
     back = earth.enu_to_geodetic(np.array([30.0, -20.0, 5.0]), lat0, lon0, h0)
     assert earth.enu_offset(*back, lat0, lon0, h0) == pytest.approx([30, -20, 5], abs=1e-6)
 

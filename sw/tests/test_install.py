@@ -18,9 +18,23 @@ from ncu.paths import repo_root
 @pytest.fixture(scope="module")
 def installed(tmp_path_factory: pytest.TempPathFactory) -> Path:
     target = tmp_path_factory.mktemp("site")
-    subprocess.run([sys.executable, "-m", "pip", "install", "-q", "--no-deps",
-                    "--no-build-isolation", "--disable-pip-version-check", "--target",
-                    str(target), str(repo_root())], check=True, capture_output=True)
+    subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "install",
+            "-q",
+            "--no-deps",
+            "--no-build-isolation",
+            "--disable-pip-version-check",
+            "--target",
+            str(target),
+            str(repo_root()),
+        ],
+        check=True,
+        capture_output=True,
+    )
     assert (target / "ncu" / "__init__.py").is_file()
     assert not (target / "ncu" / "hdl").exists()
     return target
@@ -30,8 +44,14 @@ def _ncu(site: Path, cwd: Path, *args: str) -> subprocess.CompletedProcess[str]:
     env = {k: v for k, v in os.environ.items() if k not in ("NCU_ROOT", "PYTHONPATH")}
     env["PYTHONPATH"] = str(site)
     # -P: the working directory is not put on sys.path; -I would drop PYTHONPATH too
-    return subprocess.run([sys.executable, "-P", "-m", "ncu", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=600)
+    return subprocess.run(
+        [sys.executable, "-P", "-m", "ncu", *args],
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
 
 
 def test_installed_package_navigates(installed: Path, tmp_path: Path) -> None:
@@ -39,9 +59,14 @@ def test_installed_package_navigates(installed: Path, tmp_path: Path) -> None:
     assert proc.returncode == 0, proc.stderr[-3000:]
     summary = json.loads((tmp_path / "run" / "summary.json").read_text())
     assert summary["outages"] and summary["mean_max_horizontal_error_m"] < 20.0
-    probe = subprocess.run([sys.executable, "-P", "-c", "import ncu; print(ncu.__file__)"],
-                           cwd=tmp_path, env={**os.environ, "PYTHONPATH": str(installed)},
-                           capture_output=True, text=True, check=True)
+    probe = subprocess.run(
+        [sys.executable, "-P", "-c", "import ncu; print(ncu.__file__)"],
+        cwd=tmp_path,
+        env={**os.environ, "PYTHONPATH": str(installed)},
+        capture_output=True,
+        text=True,
+        check=True,
+    )
     assert Path(probe.stdout.strip()).is_relative_to(installed)
 
 

@@ -97,7 +97,7 @@ def test_bit_identical_with_scalar_gaussj(pivot: bool) -> None:
     rng = np.random.default_rng(6)
     cases = [innovation_covariance(rng) for _ in range(60)]
     cases += [rng.standard_normal((6, 6)).astype(np.float32) for _ in range(60)]
-    ties = np.ones((6, 6), np.float32) + np.eye(6, dtype=np.float32)   # equal scores
+    ties = np.ones((6, 6), np.float32) + np.eye(6, dtype=np.float32)  # equal scores
     cases += [ties, ties[::-1].copy(), np.eye(6, dtype=np.float32)[[2, 0, 1, 5, 3, 4]]]
     special = rng.standard_normal((6, 6)).astype(np.float32)
     special[1, 2], special[4, 0], special[3, 3] = np.nan, np.inf, 1e-40
@@ -145,8 +145,10 @@ def test_status_bits(pivot: bool) -> None:
     eye = np.eye(6, dtype=np.float32)
     assert gauss_jordan_inv_status(eye, pivot=pivot) == (pytest.approx(eye), 0)
     # singular: zero matrix, zero row; NaN appears (0 * Inf), no overflow (1/0 is not one)
-    assert gauss_jordan_inv_status(np.zeros((6, 6)), pivot=pivot)[1] == \
-        STATUS_SINGULAR | STATUS_INVALID
+    assert (
+        gauss_jordan_inv_status(np.zeros((6, 6)), pivot=pivot)[1]
+        == STATUS_SINGULAR | STATUS_INVALID
+    )
     d = np.diag([0, 1, 1, 1, 1, 1]).astype(np.float32)
     assert gauss_jordan_inv_status(d, pivot=pivot)[1] == STATUS_SINGULAR | STATUS_INVALID
     # NaN input: invalid, canonical NaN words (with pivoting the row holding the NaN

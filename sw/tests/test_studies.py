@@ -10,8 +10,17 @@ from ncu.studies.tables import table
 
 
 def test_count_cells_weights_lut_ram():
-    stat = {"LUT4": 10, "LUT2": 3, "INV": 1, "RAM16X1D": 4, "FDRE": 7, "FDCE": 2,
-            "MULT18X18S": 1, "RAMB16_S36_S36": 2, "MUXF5": 9}
+    stat = {
+        "LUT4": 10,
+        "LUT2": 3,
+        "INV": 1,
+        "RAM16X1D": 4,
+        "FDRE": 7,
+        "FDCE": 2,
+        "MULT18X18S": 1,
+        "RAMB16_S36_S36": 2,
+        "MUXF5": 9,
+    }
     c = area.count_cells(stat)
     assert c == {"luts": 10 + 3 + 1 + 8, "ffs": 9, "mult18": 1, "bram": 2, "lutram_luts": 8}
 
@@ -37,7 +46,7 @@ def test_logic_levels_counts_luts_between_registers():
     cells["l5"] = _cell("LUT1", {"I0": [9]}, {"O": [10]})
     cells["l6"] = _cell("LUT1", {"I0": [10]}, {"O": [11]})
     cells["l7"] = _cell("LUT1", {"I0": [11]}, {"O": [12]})
-    assert area.logic_levels({"cells": cells}) == (5, 1)   # MULT + l4..l7
+    assert area.logic_levels({"cells": cells}) == (5, 1)  # MULT + l4..l7
 
 
 def test_table_aligns_and_formats():

@@ -36,9 +36,9 @@ def test_quantized_filters() -> None:
     w = pywt.Wavelet("db5")
     hq, gq = wv.quantized_filters()
     assert hq.dtype == np.int64 and len(hq) == 10
-    assert np.all(np.abs(hq / 2 ** 17 - w.dec_lo) <= 2 ** -18)
-    assert np.all(np.abs(gq / 2 ** 17 - w.dec_hi) <= 2 ** -18)
-    assert np.all(np.abs(hq) < 2 ** 17), "taps must fit an 18-bit signed MULT18X18 input"
+    assert np.all(np.abs(hq / 2**17 - w.dec_lo) <= 2**-18)
+    assert np.all(np.abs(gq / 2**17 - w.dec_hi) <= 2**-18)
+    assert np.all(np.abs(hq) < 2**17), "taps must fit an 18-bit signed MULT18X18 input"
     assert list(gq) == [(-1) ** (k + 1) * hq[9 - k] for k in range(10)]
 
 
@@ -73,11 +73,12 @@ def test_filter_bank_matches_pywt(n: int, rng) -> None:
             np.testing.assert_allclose(d, ref, atol=1e-12)
         r = a
         for j in range(levels, 0, -1):
-            r = (wv._synthesis_matrix(lengths[j], lengths[j - 1], h) @ r
-                 + wv._synthesis_matrix(lengths[j], lengths[j - 1], g) @ details[j - 1])
-        np.testing.assert_allclose(r, pywt.waverec(coeffs, "db5", mode="symmetric")[:n],
-                                   atol=1e-12)
-        np.testing.assert_allclose(r, x, atol=1e-9)         # perfect reconstruction
+            r = (
+                wv._synthesis_matrix(lengths[j], lengths[j - 1], h) @ r
+                + wv._synthesis_matrix(lengths[j], lengths[j - 1], g) @ details[j - 1]
+            )
+        np.testing.assert_allclose(r, pywt.waverec(coeffs, "db5", mode="symmetric")[:n], atol=1e-12)
+        np.testing.assert_allclose(r, x, atol=1e-9)  # perfect reconstruction
 
 
 def test_reference_threshold_rule(rng) -> None:
@@ -87,12 +88,17 @@ def test_reference_threshold_rule(rng) -> None:
         ts = wv.thresholds_reference(coeffs, 75)
         for i, (d, t) in enumerate(zip(coeffs[1:], ts, strict=True)):
             j = levels - i
-            assert t == pytest.approx(np.median(np.abs(d)) / 0.6745 *
-                                      math.sqrt(2 * math.log(75 / 2 ** j)))
-        soft = [coeffs[0]] + [pywt.threshold(d, t, "soft") for d, t in zip(coeffs[1:], ts,
-                                                                             strict=True)]
-        np.testing.assert_allclose(wv.denoise_reference(x, levels, "soft"),
-                                   pywt.waverec(soft, "db5", mode="symmetric")[:75], atol=1e-12)
+            assert t == pytest.approx(
+                np.median(np.abs(d)) / 0.6745 * math.sqrt(2 * math.log(75 / 2**j))
+            )
+        soft = [coeffs[0]] + [
+            pywt.threshold(d, t, "soft") for d, t in zip(coeffs[1:], ts, strict=True)
+        ]
+        np.testing.assert_allclose(
+            wv.denoise_reference(x, levels, "soft"),
+            pywt.waverec(soft, "db5", mode="symmetric")[:75],
+            atol=1e-12,
+        )
         np.testing.assert_allclose(wv.denoise_reference(x, levels, "none"), x, atol=1e-9)
     # hard keeps |y| > T only; soft and hard give 0 at |y| == T
     d = np.array([-2.0, -1.0, 0.5, 1.0, 3.0])
@@ -149,18 +155,18 @@ def test_rounding_rules() -> None:
     acc = np.array([1 << 16, (1 << 16) - 1, -(1 << 16), -(1 << 16) - 1], dtype=np.int64)
     assert list(wv._round_shift(acc, 17)) == [1, 0, 0, -1]
     # median: magnitudes truncated to 2 fraction bits (>> 4 of 6), mean of the middle pair
-    d = np.array([-70, 5, 33, -16, 47, 15], dtype=np.int64)   # |d| >> 4 = 4, 0, 2, 1, 2, 0
+    d = np.array([-70, 5, 33, -16, 47, 15], dtype=np.int64)  # |d| >> 4 = 4, 0, 2, 1, 2, 0
     assert wv.median2_fixed(d) == 1 + 2
     assert wv.median2_fixed(d[:5]) == 2 * 2
     fmt = wv.fixed_format(16)
     k = wv.threshold_constant(75, 1)
-    assert k == math.floor(math.sqrt(2 * math.log(37.5)) / 0.6745 * 2 ** 14 + 0.5) == 65398
+    assert k == math.floor(math.sqrt(2 * math.log(37.5)) / 0.6745 * 2**14 + 0.5) == 65398
     assert wv.threshold_word(3, k, fmt) == (3 * k + 1024) >> 11
-    assert wv.threshold_word(1 << 40, k, fmt) == (1 << (fmt.word - 1)) - 1      # clamped
+    assert wv.threshold_word(1 << 40, k, fmt) == (1 << (fmt.word - 1)) - 1  # clamped
     assert wv.threshold_constant(16, 4) == 0 == wv.threshold_constant(16, 5)
     for n in (10, 75, 1024):
         for j in range(1, 6):
-            assert 0 <= wv.threshold_constant(n, j) < 2 ** 17
+            assert 0 <= wv.threshold_constant(n, j) < 2**17
 
 
 def test_threshold_fixed() -> None:
@@ -190,7 +196,7 @@ def test_fixed_within_bound_of_float64(d: int, mode: str, rng) -> None:
             y, status = wv.denoise_fixed(x, levels, mode, data_width=d)
             ref, bound = wv.error_bound(x, levels, mode, data_width=d)
             if mode == "coefficients":
-                y = y * 2.0 ** -fmt.coef_frac
+                y = y * 2.0**-fmt.coef_frac
                 assert status == 0
             assert np.all(np.abs(y - ref) <= bound), (levels, kind)
             worst = max(worst, float(np.max(np.abs(y - ref) / bound)))
@@ -226,10 +232,10 @@ def test_coefficient_words(rng) -> None:
         assert [len(p) for p in parts] == [11, 11, 13, 17, 25, 42]
         ref = wv.coefficients_reference(x, 5)
         for p, r in zip(parts, ref, strict=True):
-            assert np.max(np.abs(p * 2.0 ** -frac - r)) < 2.0 ** -frac + 3
+            assert np.max(np.abs(p * 2.0**-frac - r)) < 2.0**-frac + 3
     assert wv.default_coef_frac(16) == 6 and wv.default_coef_frac(24) == 3
     with pytest.raises(ValueError):
-        wv.fixed_format(24, 4)       # 24 + 5 + 4 > 32 bits
+        wv.fixed_format(24, 4)  # 24 + 5 + 4 > 32 bits
     with pytest.raises(ValueError):
         wv.fixed_format(25)
 
@@ -241,15 +247,19 @@ def test_saturation_and_bad_headers(rng) -> None:
     assert status == (0x5A << 8) | wv.STATUS_SATURATION
     out, status = wv.denoise_fixed(x, 6, "soft", tag=1)
     assert len(out) == 0 and status == 0x100 | wv.STATUS_BAD_HEADER
-    assert wv.decode_header(wv.frame_header(5, "coefficients", 0xAB)) == (5, "coefficients",
-                                                                           0xAB, False)
+    assert wv.decode_header(wv.frame_header(5, "coefficients", 0xAB)) == (
+        5,
+        "coefficients",
+        0xAB,
+        False,
+    )
     for word in (0x00, 0x06, 0x07, 0x0B, 0x41, 0x81):
         assert wv.decode_header(word)[3], hex(word)
-    assert not wv.decode_header(0xFFFF0035)[3]      # bits 31:16 ignored
+    assert not wv.decode_header(0xFFFF0035)[3]  # bits 31:16 ignored
     assert wv.decode_header(0x03, max_levels=2)[3]
     frame = wv.core_frame(wv.frame_header(2, "hard", 7), x)
     assert len(frame) == 76 and frame[-1] == ((7 << 8) | wv.STATUS_SATURATION, 1)
-    assert all(c == 0 and 0 <= v < 2 ** 32 for v, c in frame[:-1])
+    assert all(c == 0 and 0 <= v < 2**32 for v, c in frame[:-1])
     assert wv.core_frame(0x0700, x) == [(0x0700 | wv.STATUS_BAD_HEADER, 1)]
 
 
@@ -276,7 +286,7 @@ def test_output_saturation() -> None:
 # ============================================================================ channels
 @pytest.mark.parametrize("model", ["float", "fixed"])
 def test_denoise_signal(model: str, rng) -> None:
-    n = 75 * 4 + 20                                # a partial window at the end
+    n = 75 * 4 + 20  # a partial window at the end
     t = np.arange(n) / 75.0
     clean = 2.0 * np.sin(2 * np.pi * 0.5 * t)
     x = clean + 0.2 * rng.standard_normal(n)
@@ -289,14 +299,15 @@ def test_denoise_signal(model: str, rng) -> None:
     if model == "float":
         np.testing.assert_allclose(y[300:], wv.denoise_reference(tail, 3)[:20])
     else:
-        scale = 2 ** 15 / 4.0
+        scale = 2**15 / 4.0
         xi = np.clip(np.round(tail * scale), -32768, 32767).astype(np.int64)
         np.testing.assert_allclose(y[300:], wv.denoise_fixed(xi, 3)[0][:20] / scale)
         yf = wv.denoise_signal(x, 3, model="float")
         assert np.max(np.abs(y - yf)) < 0.01, "fixed and float models disagree"
     # full windows are independent of each other
-    np.testing.assert_allclose(y[75:150], wv.denoise_signal(x[75:150], 3, model=model,
-                                                            full_scale=4.0))
+    np.testing.assert_allclose(
+        y[75:150], wv.denoise_signal(x[75:150], 3, model=model, full_scale=4.0)
+    )
     assert wv.denoise_signal(np.zeros(0), 3, model=model).size == 0
     with pytest.raises(ValueError):
         wv.denoise_signal(x, 3, model="other")
