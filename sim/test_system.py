@@ -384,8 +384,8 @@ def test_hil_kingston() -> None:
 @pytest.mark.slow
 def test_hil_every_epoch() -> None:
     """A record every epoch (the real system's rate) on 1.5 s of kingston with GNSS at
-    1 Hz: a record per epoch decoded from TX (about 110), each equal to the one written, the solution bit
-    for bit the software run's. About 4.5 million clocks: use SIM=verilator."""
+    1 Hz: a record per epoch decoded from TX (about 110), each equal to the one written,
+    the solution bit for bit the software run's. About 4.5 million clocks: use SIM=verilator."""
     from ncu import simulate
     from ncu.nav import NavConfig
 
