@@ -132,7 +132,7 @@ MUTANTS = [
     Mutant(
         "opb_uart_buffered:opb_prove",
         "hdl/opb_uart_buffered.v",
-        "dbus_q <= rd ? (rdata & lanes) : 32'd0;",
+        "dbus_q <= (rd && in_map) ? (rdata & lanes) : 32'd0;",
         "dbus_q <= rdata & lanes;",
         "Sl_DBus driven outside read acknowledges",
     ),
