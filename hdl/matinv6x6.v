@@ -43,7 +43,12 @@ module matinv6x6 #(
     parameter integer C_DIV_LATENCY = 16,
     // matrix memories (2 x C_LANES banks of 6 x 6 / C_LANES words), ram_sdp's
     // C_MEM_STYLE: 0 automatic (by bank depth), 1 block RAM, 2 LUT (distributed) RAM
-    parameter integer C_MEM_STYLE = 1
+    parameter integer C_MEM_STYLE = 1,
+    // 1: register the memory words before the operand selection (the memory's output
+    // register), 0: select the operands from the memory outputs
+    parameter integer C_READ_REG = 1,
+    // 1: register the operands in front of the multipliers, 0: multiply them as selected
+    parameter integer C_OPERAND_REG = 1
 ) (
     input  wire        FSL_Clk,
     input  wire        FSL_Rst,
@@ -82,6 +87,11 @@ module matinv6x6 #(
         end
         if (C_MEM_STYLE < 0 || C_MEM_STYLE > 2) begin
             $display("matinv6x6: C_MEM_STYLE = %0d, must be 0, 1 or 2", C_MEM_STYLE);
+            $finish;
+        end
+        if (C_READ_REG < 0 || C_READ_REG > 1 || C_OPERAND_REG < 0 || C_OPERAND_REG > 1) begin
+            $display("matinv6x6: C_READ_REG = %0d, C_OPERAND_REG = %0d, must be 0 or 1",
+                     C_READ_REG, C_OPERAND_REG);
             $finish;
         end
     end
@@ -158,8 +168,7 @@ module matinv6x6 #(
     wire [4:0]  res_flags;
     wire        recip_now;
     wire [2:0]  recip_now_step;
-    wire        recip_soon;
-    wire [2:0]  recip_soon_step;
+    wire [5:0]  recip_due;
     wire [31:0] pivinv;
     wire [2:0]  pivinv_for;
     wire        zero_pivot;
@@ -184,13 +193,17 @@ module matinv6x6 #(
         .rd0(rd0), .rd1(rd1));
 
     // ---------------------------------------------------------------- the algorithm
-    matinv_seq #(.C_LANES(C_LANES), .C_MUL_LATENCY(C_MUL_LATENCY), .C_BYPASS(BYPASS)) u_seq (
+    matinv_seq #(
+        .C_LANES(C_LANES),
+        .C_MUL_LATENCY(C_MUL_LATENCY),
+        .C_BYPASS(BYPASS),
+        .C_OPERAND_REG(C_OPERAND_REG)
+    ) u_seq (
         .clk(clk), .rst(rst), .kill(kill), .frame_open(frame_open),
         .score_issue(score_issue), .ro_start(ro_start), .ro_issue(ro_issue),
         .ro_active(ro_active), .iss_phys(iss_phys), .iss_grp(iss_grp),
         .iss_scale(iss_scale), .iss_last(iss_last), .step(step),
-        .pivinv_for(pivinv_for), .recip_now(recip_now), .recip_now_step(recip_now_step),
-        .recip_soon(recip_soon), .recip_soon_step(recip_soon_step),
+        .pivinv_for(pivinv_for), .recip_due(recip_due),
         .ptr(ptr),
         .in_word(in_word), .in_row(in_row), .in_col(in_col),
         .wb_valid(wb_valid), .wb_last(wb_last), .wb_phys(wb_phys), .wb_step(wb_step),
@@ -215,7 +228,8 @@ module matinv6x6 #(
         .C_RECIP(C_RECIP),
         .C_DIV_RADIX_BITS(C_DIV_RADIX_BITS),
         .C_DIV_LATENCY(C_DIV_LATENCY),
-        .C_BYPASS(BYPASS)
+        .C_BYPASS(BYPASS),
+        .C_AHEAD(1 + C_READ_REG)
     ) u_pivinv (
         .clk(clk), .rst(rst), .kill(kill),
         .pv_set(pv_set), .pv_set_step(pv_set_step), .pv_set_val(pv_set_val),
@@ -223,14 +237,16 @@ module matinv6x6 #(
         .res_valid(res_valid), .res(res), .res_flags(res_flags),
         .q_valid(q_valid), .q_res_row(q_res_row),
         .recip_now(recip_now), .recip_now_step(recip_now_step),
-        .recip_soon(recip_soon), .recip_soon_step(recip_soon_step),
+        .recip_due(recip_due),
         .pivinv(pivinv), .pivinv_for(pivinv_for), .zero_pivot(zero_pivot));
 
     matinv_lanes #(
         .C_LANES(C_LANES),
         .C_MUL_LATENCY(C_MUL_LATENCY),
         .C_ADD_LATENCY(C_ADD_LATENCY),
-        .C_BYPASS(BYPASS)
+        .C_BYPASS(BYPASS),
+        .C_READ_REG(C_READ_REG),
+        .C_OPERAND_REG(C_OPERAND_REG)
     ) u_lanes (
         .clk(clk), .rst(rst), .kill(kill),
         .ro_issue(ro_issue), .ro_start(ro_start), .iss_scale(iss_scale),

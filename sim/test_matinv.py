@@ -42,7 +42,7 @@ from bfm.fsl import FslWord, KernelBench, Scoreboard, pauses
 from ncu import fp32
 from ncu.fp32 import special_values
 from ncu.linalg import from_words, gauss_jordan_inv_status, to_words
-from ncu.studies.cores.matinv import FP_DEFAULT, STUDY_CONFIGS
+from ncu.studies.cores.matinv import FP_DEFAULT, STAGES_DEFAULT, STUDY_CONFIGS
 
 PERIOD_NS = 10
 FRAMES = int(os.environ.get("MATINV_FRAMES", "12"))
@@ -552,7 +552,7 @@ async def latency(dut) -> None:
     period = (status[-1] - status[0]) / PERIOD_NS / (n - 1)
     cfg = {k: harness.param(k) for k in ("C_PIVOT", "C_LANES", "C_MUL_LATENCY",
                                           "C_ADD_LATENCY", "C_RECIP", "C_DIV_RADIX_BITS",
-                                          "C_DIV_LATENCY")}
+                                          "C_DIV_LATENCY", "C_READ_REG", "C_OPERAND_REG")}
     tb.log.info("%s: %d cycles (first word in -> status out), %.1f cycles per frame "
                 "back to back", cfg, one["cycles"], period)
     from ncu.studies import figures
@@ -717,6 +717,9 @@ LATENCY_VARIANTS = [
      "C_DIV_RADIX_BITS": 1, "C_DIV_LATENCY": 29},
     {"C_PIVOT": 0, "C_LANES": 1, "C_RECIP": 0},
     {"C_PIVOT": 1, "C_LANES": 3, "C_RECIP": 0, "C_DIV_RADIX_BITS": 4, "C_DIV_LATENCY": 10},
+    # without the read and operand registers (the unpipelined schedule)
+    {"C_PIVOT": 1, "C_LANES": 2, "C_READ_REG": 0, "C_OPERAND_REG": 0},
+    {"C_PIVOT": 0, "C_LANES": 6, "C_READ_REG": 1, "C_OPERAND_REG": 0},
 ]
 
 
@@ -726,7 +729,7 @@ def _id(cfg: dict) -> str:
 
 
 def _run(cfg: dict, tests: list[str]) -> Path:
-    return _run_tb("matinv6x6", "sim", {**FP_DEFAULT, **cfg}, tests)
+    return _run_tb("matinv6x6", "sim", {**FP_DEFAULT, **STAGES_DEFAULT, **cfg}, tests)
 
 
 def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:

@@ -33,6 +33,7 @@ module delay_line #(
     generate
         if (C_DELAY == 0) begin : g_wire
             assign out_q = in_d;
+            wire unused = ^{clk, rst};
         end else begin : g_shift
             // stage k holds in_d delayed by k + 1 clocks
             reg  [C_WIDTH*C_DELAY-1:0] stage_q;

@@ -1,25 +1,28 @@
-// matinv6x6 lanes: the arithmetic. C_LANES lanes of fp32_mul -> fp32_addsub behind one
+// matinv6x6 lanes: the arithmetic. C_LANES lanes of fp32_mul -> fp32_addsub behind an
 // operand stage, with the tags that travel beside them (docs/design.md §4.1).
 //
-// The clock after an issue, the memory words of the issued group are here and the
-// operand stage forms, per lane holding column j of row r in step c:
+// Stage 1 is the clock after an issue: the memory words of the issued group arrive
+// (C_READ_REG = 1 registers them once more). The operand stage then forms, per lane
+// holding column j of row r in step c:
 //   scale  m[c][j] * pivinv, then (-0) + product     (column c itself: 1.0 * pivinv)
 //   elim   m[r][j] - m[c][j] * dum                   (column c itself: 0 - ...)
 //   score  |m[p][c]| * q_p on lane 0 (pivot search), not added
-// dum = m[r][c] comes from the op's first read (the group holding column c). The scaled
-// pivot row m[c][*] is caught at the multiplier outputs into a small buffer (LUT RAM,
-// or a register with one group), or forwarded straight from them to the first elim.
-// Every result reaches the write-back (wb_*) exactly C_MUL_LATENCY + C_ADD_LATENCY
-// clocks after its operand stage. The tags' valid bits are the truth (the units' own
-// out_valid is not used): kill (a frame start) empties the pipelines.
+// and C_OPERAND_REG = 1 registers the operands in front of the multipliers. dum =
+// m[r][c] comes from the op's first read (the group holding column c). The scaled pivot
+// row m[c][*] is caught at the multiplier outputs into a small buffer (LUT RAM, or a
+// register with one group), or forwarded straight from them to the first elim. Every
+// result reaches the write-back (wb_*) exactly C_OPERAND_REG + C_MUL_LATENCY +
+// C_ADD_LATENCY clocks after its operand stage. The tags' valid bits are the truth (the
+// units' own out_valid is not used): kill (a frame start) empties the pipelines.
 //
 // Interface: issue (ro_*, iss_*, step) from matinv_seq, scores from matinv_pivot, the
 // registered reads rd0 / rd1 of both memories (step c reads memory c mod 2), the
-// reciprocal from matinv_pivinv. Out: products leaving the multipliers (mo_*, mul_*),
-// results leaving the adders (wb_*), and each unit's flags for matinv_status.
+// reciprocal from matinv_pivinv. Out: products leaving the multipliers (mo_*, lane 0's
+// mo_res), results leaving the adders (wb_*), and each unit's flags for matinv_status.
 //
 // Parameters: C_LANES (1, 2, 3, 6), C_MUL_LATENCY / C_ADD_LATENCY (passed to the
-// units), C_BYPASS (1: the reciprocal may be taken from the divider output).
+// units), C_BYPASS (1: the reciprocal may be taken from the divider output),
+// C_READ_REG and C_OPERAND_REG (0 or 1: the two optional stages).
 
 `resetall
 `timescale 1ns / 1ps
@@ -33,7 +36,11 @@ module matinv_lanes #(
     // fp32_addsub pipeline depth (clocks)
     parameter integer C_ADD_LATENCY = 5,
     // 1: a scale may take its reciprocal as it leaves the divider
-    parameter integer C_BYPASS      = 0
+    parameter integer C_BYPASS      = 0,
+    // 1: register the memory words before the operand selection
+    parameter integer C_READ_REG    = 1,
+    // 1: register the operands in front of the multipliers
+    parameter integer C_OPERAND_REG = 1
 ) (
     input  wire                   clk,
     input  wire                   rst,
@@ -88,6 +95,8 @@ module matinv_lanes #(
     localparam integer LW = (L > 1) ? $clog2(L) : 1;
     localparam integer M  = C_MUL_LATENCY;
     localparam integer A  = C_ADD_LATENCY;
+    localparam integer R  = C_READ_REG;
+    localparam integer P  = C_OPERAND_REG;
     localparam [2:0] L3 = L[2:0];
 
     localparam [31:0] F_ONE      = 32'h3F80_0000;
@@ -133,101 +142,138 @@ module matinv_lanes #(
         end
     endfunction
 
-    // ================================================================ operand stage
-    reg           s1_valid_q, s1_valid_d;
-    reg  [1:0]    s1_kind_q, s1_kind_d;
-    reg  [2:0]    s1_phys_q, s1_phys_d;
-    reg  [GW-1:0] s1_grp_q, s1_grp_d;
-    reg  [2:0]    s1_step_q, s1_step_d;
-    reg           s1_last_q, s1_last_d;
-    reg           s1_first_q, s1_first_d;     // first group of its row op
-    reg  [2:0]    s1_pos_q, s1_pos_d;
-    reg  [31:0]   sc_a_q, sc_a_d;             // score operands |m[p][c]|, q_p
+    // ================================================================ stage 1: read
+    // the clock after issue: the memory words of the issued group arrive
+    reg           s1_valid_q;
+    reg  [1:0]    s1_kind_q;
+    reg  [2:0]    s1_phys_q;
+    reg  [GW-1:0] s1_grp_q;
+    reg  [2:0]    s1_step_q;
+    reg           s1_last_q;
+    reg           s1_first_q;             // first group of its row op
+    reg  [2:0]    s1_pos_q;
+    reg  [31:0]   sc_a_q, sc_a_d;         // score operands |m[p][c]|, q_p
     reg  [31:0]   sc_b_q, sc_b_d;
-    reg  [31:0]   dum_q, dum_d;               // m[r][c] of the elim row op
-
-    wire [32*L-1:0] mul_res;       // products leaving the multipliers
-    wire [TW-1:0] mo_tag;
-    wire [1:0]    mo_kind = mo_tag[T_KIND +: 2];
-    wire [GW-1:0] mo_grp  = mo_tag[T_GRP +: GW];
-
-    // the row read now (memory s1_step[0]) and dum: m[r][c] from the first read
-    wire [32*L-1:0] s1_rd  = s1_step_q[0] ? rd1 : rd0;
-    wire [31:0]     s1_dum = s1_first_q ? lane32(s1_rd, lane_of(s1_step_q)) : dum_q;
-    // scaled pivot word leaving the multipliers now (forwarded to the first elim; only
-    // possible when an elim can start before the scale has issued all its groups' M)
-    wire            fwd    = (G <= M) && mo_valid && mo_kind == K_SCALE && mo_grp == s1_grp_q;
-    // the reciprocal leaving the divider now (a scale started one clock early)
-    wire [31:0]     s1_pivinv = (C_BYPASS != 0 && recip_now && recip_now_step == s1_step_q)
-                                ? recip_res : pivinv;
 
     always @* begin
-        s1_valid_d = ro_issue || score_issue;
-        s1_kind_d  = score_issue ? K_SCORE : (iss_scale ? K_SCALE : K_ELIM);
-        s1_phys_d  = iss_phys;
-        s1_grp_d   = iss_grp[GW-1:0];
-        s1_step_d  = score_issue ? score_step : step;
-        s1_last_d  = iss_last;
-        s1_first_d = ro_start;
-        s1_pos_d   = score_pos;
-        sc_a_d     = score_issue ? score_a : sc_a_q;
-        sc_b_d     = score_issue ? score_b : sc_b_q;
-        dum_d      = (s1_valid_q && s1_first_q && s1_kind_q == K_ELIM) ? s1_dum : dum_q;
+        sc_a_d = score_issue ? score_a : sc_a_q;
+        sc_b_d = score_issue ? score_b : sc_b_q;
     end
 
     always @(posedge clk) begin
         if (rst || kill) begin
             s1_valid_q <= 1'b0;
         end else begin
-            s1_valid_q <= s1_valid_d;
+            s1_valid_q <= ro_issue || score_issue;
         end
-        s1_kind_q  <= s1_kind_d;
-        s1_phys_q  <= s1_phys_d;
-        s1_grp_q   <= s1_grp_d;
-        s1_step_q  <= s1_step_d;
-        s1_last_q  <= s1_last_d;
-        s1_first_q <= s1_first_d;
-        s1_pos_q   <= s1_pos_d;
+        s1_kind_q  <= score_issue ? K_SCORE : (iss_scale ? K_SCALE : K_ELIM);
+        s1_phys_q  <= iss_phys;
+        s1_grp_q   <= iss_grp[GW-1:0];
+        s1_step_q  <= score_issue ? score_step : step;
+        s1_last_q  <= iss_last;
+        s1_first_q <= ro_start;
+        s1_pos_q   <= score_pos;
         sc_a_q     <= sc_a_d;
         sc_b_q     <= sc_b_d;
-        dum_q      <= dum_d;
     end
 
-    wire [TW-1:0] s1_tag = {s1_kind_q, s1_phys_q, s1_grp_q, s1_step_q, s1_last_q, s1_pos_q};
+    // the memory read by step s1_step (memory s1_step[0])
+    wire [32*L-1:0] s1_rd = s1_step_q[0] ? rd1 : rd0;
+
+    // ================================================================ operand stage
+    // C_READ_REG clocks after stage 1 (the read register): the operands are formed
+    localparam integer OPW = 2 + 3 + GW + 3 + 1 + 1 + 3 + 32 + 32 + 32 * L;
+
+    wire          op_valid;
+    wire [1:0]    op_kind;
+    wire [2:0]    op_phys;
+    wire [GW-1:0] op_grp;
+    wire [2:0]    op_step;
+    wire          op_last;
+    wire          op_first;
+    wire [2:0]    op_pos;
+    wire [31:0]   op_sc_a;
+    wire [31:0]   op_sc_b;
+    wire [32*L-1:0] op_rd;
+
+    delay_line #(.C_WIDTH(1), .C_DELAY(R), .C_RESET(1)) u_rd_valid (
+        .clk(clk), .rst(rst || kill), .in_d(s1_valid_q), .out_q(op_valid));
+    delay_line #(.C_WIDTH(OPW), .C_DELAY(R)) u_rd_reg (
+        .clk(clk), .rst(rst),
+        .in_d({s1_kind_q, s1_phys_q, s1_grp_q, s1_step_q, s1_last_q, s1_first_q, s1_pos_q,
+               sc_a_q, sc_b_q, s1_rd}),
+        .out_q({op_kind, op_phys, op_grp, op_step, op_last, op_first, op_pos,
+                op_sc_a, op_sc_b, op_rd}));
+
+    reg  [31:0]   dum_q, dum_d;           // m[r][c] of the elim row op
+    wire [32*L-1:0] mul_res;              // products leaving the multipliers
+    wire [TW-1:0] mo_tag;
+    wire [1:0]    mo_kind = mo_tag[T_KIND +: 2];
+    wire [GW-1:0] mo_grp  = mo_tag[T_GRP +: GW];
+
+    // dum: m[r][c] from the first read
+    wire [31:0]   op_dum = op_first ? lane32(op_rd, lane_of(op_step)) : dum_q;
+    // scaled pivot word leaving the multipliers now (forwarded to the first elim; only
+    // possible when an elim can start before the scale has issued all its groups)
+    wire          fwd    = (G <= M + P) && mo_valid && mo_kind == K_SCALE &&
+                           mo_grp == op_grp;
+    // the reciprocal leaving the divider now (a scale started before it arrived)
+    wire [31:0]   op_pivinv = (C_BYPASS != 0 && recip_now && recip_now_step == op_step)
+                              ? recip_res : pivinv;
+
+    always @* begin
+        dum_d = (op_valid && op_first && op_kind == K_ELIM) ? op_dum : dum_q;
+    end
+
+    always @(posedge clk) begin
+        dum_q <= dum_d;
+    end
+
+    wire [TW-1:0] op_tag = {op_kind, op_phys, op_grp, op_step, op_last, op_pos};
 
     reg  [32*L-1:0] mul_a;
     reg  [32*L-1:0] mul_b;
     reg  [32*L-1:0] old_val;       // minuend (elim) or -0 (scale), for the adder
-    reg  [L-1:0]    mul_in_valid;
-    wire [32*L-1:0] prow_rd;       // scaled pivot row, the words of group s1_grp
+    reg  [L-1:0]    mul_valid;
+    wire [32*L-1:0] prow_rd;       // scaled pivot row, the words of group op_grp
 
     always @* begin : operands
         integer k;
         reg        pc;             // this lane holds the pivot column c
         reg [31:0] rd;
         for (k = 0; k < L; k = k + 1) begin
-            pc = (col_of(s1_grp_q, k[2:0]) == s1_step_q);
-            rd = s1_rd[32*k +: 32];
-            mul_in_valid[k] = s1_valid_q && (s1_kind_q != K_SCORE || k == 0);
-            case (s1_kind_q)
+            pc = (col_of(op_grp, k[2:0]) == op_step);
+            rd = op_rd[32*k +: 32];
+            mul_valid[k] = op_valid && (op_kind != K_SCORE || k == 0);
+            case (op_kind)
                 K_SCALE: begin
                     mul_a[32*k +: 32]   = pc ? F_ONE : rd;
-                    mul_b[32*k +: 32]   = s1_pivinv;
+                    mul_b[32*k +: 32]   = op_pivinv;
                     old_val[32*k +: 32] = F_NEG_ZERO;
                 end
                 K_ELIM: begin
                     mul_a[32*k +: 32]   = fwd ? mul_res[32*k +: 32] : prow_rd[32*k +: 32];
-                    mul_b[32*k +: 32]   = s1_dum;
+                    mul_b[32*k +: 32]   = op_dum;
                     old_val[32*k +: 32] = pc ? 32'd0 : rd;
                 end
                 default: begin
-                    mul_a[32*k +: 32]   = sc_a_q;
-                    mul_b[32*k +: 32]   = sc_b_q;
+                    mul_a[32*k +: 32]   = op_sc_a;
+                    mul_b[32*k +: 32]   = op_sc_b;
                     old_val[32*k +: 32] = 32'd0;
                 end
             endcase
         end
     end
+
+    // the operand register (C_OPERAND_REG): the multipliers start from flip-flops
+    wire [L-1:0]    mul_in_valid;
+    wire [32*L-1:0] mul_in_a;
+    wire [32*L-1:0] mul_in_b;
+
+    delay_line #(.C_WIDTH(L), .C_DELAY(P), .C_RESET(1)) u_op_valid (
+        .clk(clk), .rst(rst || kill), .in_d(mul_valid), .out_q(mul_in_valid));
+    delay_line #(.C_WIDTH(64 * L), .C_DELAY(P)) u_op_reg (
+        .clk(clk), .rst(rst), .in_d({mul_a, mul_b}), .out_q({mul_in_a, mul_in_b}));
 
     // ================================================================ lanes
     wire [32*L-1:0] old_dly;       // minuends, aligned with the products
@@ -237,7 +283,7 @@ module matinv_lanes #(
     wire            add_in_valid = mo_valid && mo_kind != K_SCORE;
     wire            add_sub      = (mo_kind == K_ELIM);
 
-    delay_line #(.C_WIDTH(32 * L), .C_DELAY(M)) u_old_dly (
+    delay_line #(.C_WIDTH(32 * L), .C_DELAY(P + M)) u_old_dly (
         .clk(clk), .rst(rst), .in_d(old_val), .out_q(old_dly));
 
     genvar gk;
@@ -252,7 +298,7 @@ module matinv_lanes #(
                         prow_mem[mo_grp] <= mul_res[32*gk +: 32];
                     end
                 end
-                assign prow_rd[32*gk +: 32] = prow_mem[s1_grp_q];
+                assign prow_rd[32*gk +: 32] = prow_mem[op_grp];
             end else begin : g_prow_reg
                 reg [31:0] prow_q, prow_d;
                 always @* begin
@@ -270,8 +316,8 @@ module matinv_lanes #(
                 .clk(clk),
                 .rst(rst),
                 .in_valid(mul_in_valid[gk]),
-                .in_a(mul_a[32*gk +: 32]),
-                .in_b(mul_b[32*gk +: 32]),
+                .in_a(mul_in_a[32*gk +: 32]),
+                .in_b(mul_in_b[32*gk +: 32]),
                 .out_valid(mul_ov[gk]),
                 .out_result(mul_res[32*gk +: 32]),
                 .out_flags(mul_flags[5*gk +: 5])
@@ -298,10 +344,10 @@ module matinv_lanes #(
     wire          at_valid;
     wire [TW-1:0] ao_tag;
 
-    delay_line #(.C_WIDTH(1), .C_DELAY(M), .C_RESET(1)) u_mul_valid (
-        .clk(clk), .rst(rst || kill), .in_d(s1_valid_q), .out_q(mt_valid));
-    delay_line #(.C_WIDTH(TW), .C_DELAY(M)) u_mul_tag (
-        .clk(clk), .rst(rst), .in_d(s1_tag), .out_q(mo_tag));
+    delay_line #(.C_WIDTH(1), .C_DELAY(P + M), .C_RESET(1)) u_mul_valid (
+        .clk(clk), .rst(rst || kill), .in_d(op_valid), .out_q(mt_valid));
+    delay_line #(.C_WIDTH(TW), .C_DELAY(P + M)) u_mul_tag (
+        .clk(clk), .rst(rst), .in_d(op_tag), .out_q(mo_tag));
     delay_line #(.C_WIDTH(1), .C_DELAY(A), .C_RESET(1)) u_add_valid (
         .clk(clk), .rst(rst || kill), .in_d(add_in_valid), .out_q(at_valid));
     delay_line #(.C_WIDTH(TW), .C_DELAY(A)) u_add_tag (

@@ -6,13 +6,14 @@
 // divider takes it; with C_BYPASS it is also offered in the clock it is made. q
 // requests (q_want, row q_row, operand q_x) have priority and are taken with q_taken.
 // Out: q results (q_valid, q_res_row, res), the step's reciprocal as it leaves the unit
-// (recip_now, recip_now_step; recip_soon a clock before) and as stored (pivinv,
+// (recip_now, recip_now_step; recip_due: within C_AHEAD clocks) and as stored (pivinv,
 // pivinv_for: its step, 7 none), the unit's flags (res_valid, res_flags), and
 // zero_pivot: a zero pivot went to the divider (singular). kill (frame start) cancels
 // the old frame's requests and divisions, not the one it starts itself.
 //
 // Parameters: C_RECIP (1 fp32_recip, 0 fp32_div with a = 1.0: same bits),
-// C_DIV_RADIX_BITS and C_DIV_LATENCY (passed to the unit, which checks them), C_BYPASS.
+// C_DIV_RADIX_BITS and C_DIV_LATENCY (passed to the unit, which checks them), C_BYPASS,
+// C_AHEAD (0 .. C_DIV_LATENCY - 2).
 
 `resetall
 `timescale 1ns / 1ps
@@ -26,7 +27,9 @@ module matinv_pivinv #(
     // clocks from acceptance to result
     parameter integer C_DIV_LATENCY    = 16,
     // 1: offer a pivot to the divider in the clock it is known
-    parameter integer C_BYPASS         = 0
+    parameter integer C_BYPASS         = 0,
+    // recip_due looks this many clocks ahead (a scale's issue to its operand selection)
+    parameter integer C_AHEAD          = 1
 ) (
     input  wire        clk,
     input  wire        rst,
@@ -49,8 +52,7 @@ module matinv_pivinv #(
     output wire [2:0]  q_res_row,
     output wire        recip_now,        // ... or the pivinv of step recip_now_step
     output wire [2:0]  recip_now_step,
-    output wire        recip_soon,       // the pivinv of step recip_soon_step, next clock
-    output wire [2:0]  recip_soon_step,
+    output wire [5:0]  recip_due,        // bit s: step s's pivinv leaves within C_AHEAD
     output wire [31:0] pivinv,           // stored pivinv, of step pivinv_for (7: none)
     output wire [2:0]  pivinv_for,
     output wire        zero_pivot        // a +-0 pivot goes to the divider now
@@ -64,6 +66,13 @@ module matinv_pivinv #(
     localparam integer DT_IDX = 0;
     localparam integer DT_Q   = 3;
     localparam integer DTW    = 4;
+
+    initial begin
+        if (C_AHEAD < 0 || C_AHEAD > C_DIV_LATENCY - 2) begin
+            $display("matinv_pivinv: C_AHEAD = %0d, must be 0 .. C_DIV_LATENCY - 2", C_AHEAD);
+            $finish;
+        end
+    end
 
     // ---------------------------------------------------------------- requests
     reg         pv_req_q, pv_req_d;     // the reciprocal of step pv_step_q's pivot is wanted
@@ -145,33 +154,44 @@ module matinv_pivinv #(
     endgenerate
 
     // ---------------------------------------------------------------- tags
-    // stage 0 takes the division a frame start issues itself; kill clears the others.
-    // Taps: stage D-2 (recip_soon) and stage D-1 (the result's).
-    wire           dt0_valid;
-    wire           dtp_valid;            // stage D-2
-    wire           dtl_valid;            // stage D-1
-    wire [DTW-1:0] dt0_tag = q_go ? {1'b1, q_row} : {1'b0, pv_step};
-    wire [DTW-1:0] dtp_tag;
-    wire [DTW-1:0] dtl_tag;
+    // One stage per clock of the division; stage 0 takes the division a frame start
+    // issues itself, kill clears the others. Stage D-1 is the result's; stages D-1-j,
+    // j <= C_AHEAD, are the divisions that end within C_AHEAD clocks (recip_due).
+    reg  [D-1:0]     dtv_q, dtv_d;
+    reg  [DTW*D-1:0] dtt_q, dtt_d;
+    wire [DTW-1:0]   dt0_tag = q_go ? {1'b1, q_row} : {1'b0, pv_step};
+    wire [DTW-1:0]   dtl_tag = dtt_q[DTW*(D-1) +: DTW];
+    reg  [5:0]       due;
 
-    delay_line #(.C_WIDTH(1), .C_DELAY(1), .C_RESET(1)) u_dt_valid0 (
-        .clk(clk), .rst(rst), .in_d(div_go), .out_q(dt0_valid));
-    delay_line #(.C_WIDTH(1), .C_DELAY(D - 2), .C_RESET(1)) u_dt_valid_mid (
-        .clk(clk), .rst(rst || kill), .in_d(dt0_valid), .out_q(dtp_valid));
-    delay_line #(.C_WIDTH(1), .C_DELAY(1), .C_RESET(1)) u_dt_valid_last (
-        .clk(clk), .rst(rst || kill), .in_d(dtp_valid), .out_q(dtl_valid));
-    delay_line #(.C_WIDTH(DTW), .C_DELAY(D - 1)) u_dt_tag (
-        .clk(clk), .rst(rst), .in_d(dt0_tag), .out_q(dtp_tag));
-    delay_line #(.C_WIDTH(DTW), .C_DELAY(1)) u_dt_tag_last (
-        .clk(clk), .rst(rst), .in_d(dtp_tag), .out_q(dtl_tag));
+    always @* begin : tag_pipe
+        integer j;
+        reg [DTW-1:0] t;
+        dtv_d = {dtv_q[D-2:0] & {(D-1){!kill}}, div_go};
+        dtt_d = {dtt_q[DTW*(D-1)-1:0], dt0_tag};
+        due   = 6'd0;
+        for (j = 0; j <= C_AHEAD; j = j + 1) begin
+            t = dtt_q[DTW*(D-1-j) +: DTW];
+            if (dtv_q[D-1-j] && !kill && !t[DT_Q] && t[DT_IDX +: 3] < 3'd6) begin
+                due[t[DT_IDX +: 3]] = 1'b1;
+            end
+        end
+    end
 
-    assign res_valid       = dtl_valid && !kill;
-    assign q_valid         = res_valid && dtl_tag[DT_Q];
-    assign q_res_row       = dtl_tag[DT_IDX +: 3];
-    assign recip_now       = res_valid && !dtl_tag[DT_Q];
-    assign recip_now_step  = dtl_tag[DT_IDX +: 3];
-    assign recip_soon      = dtp_valid && !dtp_tag[DT_Q] && !kill;
-    assign recip_soon_step = dtp_tag[DT_IDX +: 3];
+    always @(posedge clk) begin
+        if (rst) begin
+            dtv_q <= {D{1'b0}};
+        end else begin
+            dtv_q <= dtv_d;
+        end
+        dtt_q <= dtt_d;
+    end
+
+    assign res_valid      = dtv_q[D-1] && !kill;
+    assign q_valid        = res_valid && dtl_tag[DT_Q];
+    assign q_res_row      = dtl_tag[DT_IDX +: 3];
+    assign recip_now      = res_valid && !dtl_tag[DT_Q];
+    assign recip_now_step = dtl_tag[DT_IDX +: 3];
+    assign recip_due      = due;
 
     // ---------------------------------------------------------------- pivinv
     reg  [31:0] pivinv_q, pivinv_d;

@@ -3,8 +3,8 @@
 // after). C_PIVOT = 1: scaled partial pivoting. During input, s_r = max_j |A[r][j]| per
 // row, and q_r = 1/s_r is requested from the divider; before step c every position
 // p >= c is scored |m[p][c]| * q_p (on lane 0) as soon as its row is written by step c-1
-// (step 0: as soon as q_p is in), and as the last score comes out the best position is
-// swapped with c in the row-pointer table (ptr) and the column map (colmap). Rows are
+// (step 0: as soon as q_p is in), and in the clock after the last score comes out the
+// best position is swapped with c in the row-pointer table (ptr) and the column map (colmap). Rows are
 // never moved: ptr maps positions to stored rows, colmap output columns to stored ones.
 //
 // Interface: input words (in_*), the write-back (wb_*: column c+1 of every row is caught
@@ -195,7 +195,9 @@ module matinv_pivot #(
             end
 
             // ---- pivot of step c: argmax over p >= c of |m[p][c]| * q_p
-            localparam [1:0] S_ISSUE = 2'd0, S_COLLECT = 2'd1, S_DONE = 2'd2;
+            // S_SWAP: the clock after the last score, when the best is known from
+            // registers (the comparison and the swap are not one combinational path)
+            localparam [1:0] S_ISSUE = 2'd0, S_COLLECT = 2'd1, S_SWAP = 2'd2, S_DONE = 2'd3;
             reg  [1:0]  st_q, st_d;
             reg  [2:0]  step_q, step_d;       // step whose pivot is searched
             reg  [2:0]  p_q, p_d;             // next position to score
@@ -221,7 +223,6 @@ module matinv_pivot #(
             wire        better  = (mo_pos == step_q) ||
                                   (!new_nan && (best_nan_q || mo_res[30:0] > best_key_q));
             wire        last    = mo_sc && mo_pos == IDX_LAST;
-            wire [2:0]  final_p = better ? mo_pos : best_pos_q;
 
             always @* begin
                 st_d       = st_q;
@@ -241,10 +242,13 @@ module matinv_pivot #(
                     end
                     S_COLLECT: begin
                         if (last) begin
-                            step_d = step_q + 3'd1;
-                            p_d    = step_q + 3'd1;
-                            st_d   = (step_q == IDX_LAST) ? S_DONE : S_ISSUE;
+                            st_d = S_SWAP;
                         end
+                    end
+                    S_SWAP: begin
+                        step_d = step_q + 3'd1;
+                        p_d    = step_q + 3'd1;
+                        st_d   = (step_q == IDX_LAST) ? S_DONE : S_ISSUE;
                     end
                     default: ;
                 endcase
@@ -271,9 +275,9 @@ module matinv_pivot #(
             end
 
             // ---- row pointers and column map: swaps move no data
-            wire        swap = last && st_q == S_COLLECT;     // exchange sw_c and sw_p
+            wire        swap = (st_q == S_SWAP);              // exchange sw_c and sw_p
             wire [2:0]  sw_c = step_q;
-            wire [2:0]  sw_p = final_p;
+            wire [2:0]  sw_p = best_pos_q;
 
             always @* begin : pointers
                 integer i;
@@ -309,7 +313,7 @@ module matinv_pivot #(
             assign pv_set      = swap;
             assign pv_set_step = step_q;
             // the swap clock (no score issued then) reads the new pivot
-            assign colv_raddr  = (st_q == S_COLLECT) ? sel3(ptr_q, final_p) : p_phys;
+            assign colv_raddr  = (st_q == S_SWAP) ? sel3(ptr_q, best_pos_q) : p_phys;
             assign pv_set_val  = colv_rd;
         end else begin : g_no_pivot
             // step 0: the first input word; step c+1: m[c+1][c+1] written back by step c

@@ -5,17 +5,17 @@
 // steps written back (+1), which every unit waits on.
 //
 // Interface: a row op starts (ro_start) when its row has been written back by the
-// previous step, a scale when the step's reciprocal is ready (or, with C_BYPASS, is one
-// or two clocks from ready), an elim when the scaled pivot row is coming out of the
+// previous step, a scale when the step's reciprocal is ready (or, with C_BYPASS, will be
+// by the scale's operand selection), an elim when the scaled pivot row is coming out of the
 // multipliers, and never in a clock the pivot search issues a score. Each issue clock
 // (ro_issue) names the row (iss_phys), the group (iss_grp), whether it is a scale and
 // whether it is the op's last group. step: the step of the next row op (6: all
 // issued). rows: the scoreboard, 3 bits per physical row (0 not loaded, 1 loaded, c+2
 // step c written back), from the input (in_*) and the write-back (wb_*).
 //
-// Parameters: C_LANES (1, 2, 3, 6), C_MUL_LATENCY (clocks from a scale's issue to its
-// first product being forwardable, via the multipliers), C_BYPASS (1: a scale may start
-// as its reciprocal leaves the divider).
+// Parameters: C_LANES (1, 2, 3, 6), C_MUL_LATENCY and C_OPERAND_REG (together: the
+// clocks from a scale's operands to its products, which an elim waits for), C_BYPASS
+// (1: a scale may start before its reciprocal has left the divider, recip_due).
 
 `resetall
 `timescale 1ns / 1ps
@@ -27,7 +27,9 @@ module matinv_seq #(
     // fp32_mul latency in clocks
     parameter integer C_MUL_LATENCY = 4,
     // 1: start a scale as its reciprocal arrives (2+ lanes), 0: once it is stored
-    parameter integer C_BYPASS      = 0
+    parameter integer C_BYPASS      = 0,
+    // clocks from the operand selection to the multipliers (matinv_lanes' C_OPERAND_REG)
+    parameter integer C_OPERAND_REG = 1
 ) (
     input  wire                 clk,
     input  wire                 rst,
@@ -47,10 +49,7 @@ module matinv_seq #(
 
     // readiness of the step's reciprocal (from matinv_pivinv)
     input  wire [2:0]           pivinv_for,     // step of the stored reciprocal (7: none)
-    input  wire                 recip_now,      // a step's reciprocal leaves the divider
-    input  wire [2:0]           recip_now_step,
-    input  wire                 recip_soon,     // ... in the next clock
-    input  wire [2:0]           recip_soon_step,
+    input  wire [5:0]           recip_due,      // bit s: step s's arrives in time (bypass)
 
     // logical row (position) -> physical row, 3 bits per position
     input  wire [17:0]          ptr,
@@ -72,6 +71,9 @@ module matinv_seq #(
     localparam [2:0] IDX_LAST = 3'd5;
     localparam [2:0] STEP_END = 3'd6;     // every row op issued
     localparam [2:0] ROW_LOADED = 3'd1;
+    // an elim may start this many clocks after its scale: its first operands meet the
+    // scale's first products at the multiplier outputs
+    localparam [7:0] PROW_WAIT = C_MUL_LATENCY[7:0] + C_OPERAND_REG[7:0] - 8'd1;
 
     // column j -> its group, j / C_LANES (3 bits per column)
     localparam [17:0] GRP_TAB = (C_LANES == 1) ? {3'd5, 3'd4, 3'd3, 3'd2, 3'd1, 3'd0} :
@@ -85,6 +87,18 @@ module matinv_seq #(
 
     function [GW-1:0] grp_next(input [GW-1:0] g);
         grp_next = (g == GLAST) ? {GW{1'b0}} : g + 1'b1;
+    endfunction
+
+    function sel1(input [5:0] vec, input [2:0] idx);
+        case (idx)
+            3'd0:    sel1 = vec[0];
+            3'd1:    sel1 = vec[1];
+            3'd2:    sel1 = vec[2];
+            3'd3:    sel1 = vec[3];
+            3'd4:    sel1 = vec[4];
+            3'd5:    sel1 = vec[5];
+            default: sel1 = 1'b0;
+        endcase
     endfunction
 
     function [2:0] mod6_add(input [2:0] a, input [2:0] b);
@@ -124,20 +138,21 @@ module matinv_seq #(
     wire          seq_scale = (k_q == 3'd0);
 
     wire row_ok   = sel3(rows_q, seq_phys) == c_q + 3'd1;
-    wire scale_ok = (pivinv_for == c_q) ||
-                    (C_BYPASS != 0 && recip_now && recip_now_step == c_q) ||
-                    (C_BYPASS != 0 && recip_soon && recip_soon_step == c_q);
+    wire scale_ok = (pivinv_for == c_q) || (C_BYPASS != 0 && sel1(recip_due, c_q));
     wire ro_ready = (c_q != STEP_END) && row_ok &&
                     (seq_scale ? scale_ok : (prow_wait_q == 8'd0));
 
     assign ro_start  = !active_q && !score_issue && ro_ready && frame_open;
     assign ro_issue  = ro_start || active_q;
     assign ro_active = active_q;
-    wire [GW-1:0] grp       = ro_start ? g_first : gi_q;
+    // what is issued: the running op's next group, else the next op's first group
+    // (selected by active_q, not ro_start, so that the memory address does not wait
+    // for the issue decision; it is only used when something issues)
+    wire [GW-1:0] grp       = active_q ? gi_q : g_first;
     assign iss_grp   = {{(3-GW){1'b0}}, grp};
     assign iss_last  = (grp_next(grp) == g_first);
-    assign iss_phys  = ro_start ? seq_phys : phys_q;
-    assign iss_scale = ro_start ? seq_scale : scale_q;
+    assign iss_phys  = active_q ? phys_q : seq_phys;
+    assign iss_scale = active_q ? scale_q : seq_scale;
     assign step      = c_q;
 
     always @* begin
@@ -159,7 +174,7 @@ module matinv_seq #(
             end
         end
         if (ro_start && seq_scale) begin
-            prow_wait_d = C_MUL_LATENCY[7:0] - 8'd1;
+            prow_wait_d = PROW_WAIT;
         end else if (prow_wait_q != 8'd0) begin
             prow_wait_d = prow_wait_q - 8'd1;
         end

@@ -7,7 +7,9 @@
 // Interface: the flags of every result as it leaves its unit (multipliers: mo_*, adders:
 // wb_*, divider: res_*), zero_pivot, the input words (in_*), and kill: a frame start
 // clears the flags (its own first word may already be a NaN or a zero pivot). status is
-// the status word, with discards (matinv_frame_rx) in its count field.
+// the status word, with discards (matinv_frame_rx) in its count field. The units' flags
+// reach the sticky bits a clock late (registered OR); a frame start's clock has no
+// results (every valid is 0 then), and the status word leaves long after the last.
 //
 // Parameters: C_LANES (1, 2, 3, 6).
 
@@ -57,8 +59,10 @@ module matinv_status #(
         is_nan = (mag[30:23] == 8'hFF) && (mag[22:0] != 23'd0);
     endfunction
 
-    reg op_inv;
+    reg op_inv;                   // an operation raised invalid / overflow this clock
     reg op_ovf;
+    reg op_inv_q;                 // ... registered: the OR over all units is one stage
+    reg op_ovf_q;
 
     always @* begin : gather
         integer f;
@@ -89,20 +93,24 @@ module matinv_status #(
             ovf_d  = 1'b0;
         end else begin
             sing_d = sing_q || zero_pivot;
-            inv_d  = inv_q || in_nan || op_inv;
-            ovf_d  = ovf_q || op_ovf;
+            inv_d  = inv_q || in_nan || op_inv_q;
+            ovf_d  = ovf_q || op_ovf_q;
         end
     end
 
     always @(posedge clk) begin
         if (rst) begin
-            sing_q <= 1'b0;
-            inv_q  <= 1'b0;
-            ovf_q  <= 1'b0;
+            op_inv_q <= 1'b0;
+            op_ovf_q <= 1'b0;
+            sing_q   <= 1'b0;
+            inv_q    <= 1'b0;
+            ovf_q    <= 1'b0;
         end else begin
-            sing_q <= sing_d;
-            inv_q  <= inv_d;
-            ovf_q  <= ovf_d;
+            op_inv_q <= op_inv;
+            op_ovf_q <= op_ovf;
+            sing_q   <= sing_d;
+            inv_q    <= inv_d;
+            ovf_q    <= ovf_d;
         end
     end
 

@@ -15,6 +15,8 @@ module tb_matinv6x6 #(
     parameter integer C_DIV_RADIX_BITS = 2,
     parameter integer C_DIV_LATENCY = 16,
     parameter integer C_MEM_STYLE = 1,
+    parameter integer C_READ_REG = 1,
+    parameter integer C_OPERAND_REG = 1,
     // depth of both links
     parameter integer C_FSL_DEPTH = 16
 ) (
@@ -84,7 +86,9 @@ module tb_matinv6x6 #(
         .C_RECIP(C_RECIP),
         .C_DIV_RADIX_BITS(C_DIV_RADIX_BITS),
         .C_DIV_LATENCY(C_DIV_LATENCY),
-        .C_MEM_STYLE(C_MEM_STYLE)
+        .C_MEM_STYLE(C_MEM_STYLE),
+        .C_READ_REG(C_READ_REG),
+        .C_OPERAND_REG(C_OPERAND_REG)
     ) u_kernel (
         .FSL_Clk(clk),
         .FSL_Rst(fsl_rst),

@@ -11,11 +11,13 @@ from ncu.studies.area import AreaConfig
 # the arithmetic of the default configuration: hdl/fp defaults, the dedicated reciprocal
 FP_DEFAULT = {"C_MUL_LATENCY": 4, "C_ADD_LATENCY": 5, "C_RECIP": 1, "C_DIV_RADIX_BITS": 2,
               "C_DIV_LATENCY": 16}
+# the read and operand registers in front of the lanes (hdl/matinv/matinv_lanes.v)
+STAGES_DEFAULT = {"C_READ_REG": 1, "C_OPERAND_REG": 1}
 _DIV = {1: 29, 2: 16, 4: 9}     # reciprocal latency per radix (valid for both units)
 
 
 def _cfg(pivot: int, lanes: int, radix: int = 2, **extra: int) -> dict:
-    return {"C_PIVOT": pivot, "C_LANES": lanes, **FP_DEFAULT,
+    return {"C_PIVOT": pivot, "C_LANES": lanes, **FP_DEFAULT, **STAGES_DEFAULT,
             "C_DIV_RADIX_BITS": radix, "C_DIV_LATENCY": _DIV[radix], **extra}
 
 
