@@ -32,6 +32,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -52,10 +53,29 @@ class Strapdown:
     (radii, gravity, Earth rate) are refreshed every step from the current position.
     """
 
-    __slots__ = ("dtype", "lat0", "lon0", "dlat", "dlon", "h", "ve", "vn", "vu",
-                 "q0", "q1", "q2", "q3", "_f", "_c_lat", "_c_lon", "_c_h")
+    __slots__ = (
+        "dtype",
+        "lat0",
+        "lon0",
+        "dlat",
+        "dlon",
+        "h",
+        "ve",
+        "vn",
+        "vu",
+        "q0",
+        "q1",
+        "q2",
+        "q3",
+        "_f",
+        "_c_lat",
+        "_c_lon",
+        "_c_h",
+    )
 
-    def __init__(self, lat: float, lon: float, h: float, v_enu, q, dtype=np.float64):
+    def __init__(
+        self, lat: float, lon: float, h: float, v_enu: Any, q: Any, dtype: Any = np.float64
+    ) -> None:
         self.dtype = np.dtype(dtype)
         self._f = float if self.dtype == np.float64 else self.dtype.type
         f = self._f
@@ -108,7 +128,7 @@ class Strapdown:
         return s
 
     # -- corrections (closed loop) ---------------------------------------------------
-    def correct(self, d_north: float, d_east: float, d_up: float, dv, eps) -> None:
+    def correct(self, d_north: float, d_east: float, d_up: float, dv: Any, eps: Any) -> None:
         """Remove estimated errors: position error [m] (north, east, up), velocity error
         dv (E, N, U) [m/s], attitude misalignment eps (E, N, U) [rad] of the computed
         frame, C_true = (I + [eps×]) C_computed (applied as an exact rotation)."""
@@ -143,7 +163,7 @@ class Strapdown:
         self.q0, self.q1, self.q2, self.q3 = f(n0 * s), f(n1 * s), f(n2 * s), f(n3 * s)
 
     # -- the mechanization -----------------------------------------------------------
-    def step(self, wx, wy, wz, fx, fy, fz, dt) -> tuple:
+    def step(self, wx: Any, wy: Any, wz: Any, fx: Any, fy: Any, fz: Any, dt: Any) -> tuple:
         """Advance by one IMU sample: corrected body rate omega_ib^b [rad/s] and
         specific force f^b [m/s^2], held over the interval dt [s]. Returns the specific
         force in ENU (fE, fN, fU) used (the Kalman filter's F matrix needs it)."""
@@ -156,8 +176,11 @@ class Strapdown:
         rm = rn * (1.0 - _E2) / w
         h = self.h
         s2 = sl * sl
-        g = f(_G[0] * (1.0 + _G[1] * s2 + _G[2] * s2 * s2)
-              + (_G[3] + _G[4] * s2) * float(h) + _G[5] * float(h) ** 2)
+        g = f(
+            _G[0] * (1.0 + _G[1] * s2 + _G[2] * s2 * s2)
+            + (_G[3] + _G[4] * s2) * float(h)
+            + _G[5] * float(h) ** 2
+        )
         rmh, rnh = f(rm) + h, f(rn) + h
         ve, vn, vu = self.ve, self.vn, self.vu
         wie_n, wie_u = f(_WE * cl), f(_WE * sl)
@@ -190,7 +213,7 @@ class Strapdown:
         n1 = a * r1 + b * r0 + c * r3 - d * r2
         n2 = a * r2 - b * r3 + c * r0 + d * r1
         n3 = a * r3 + b * r2 - c * r1 + d * r0
-        s = 1.5 - 0.5 * (n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)    # first-order renorm
+        s = 1.5 - 0.5 * (n0 * n0 + n1 * n1 + n2 * n2 + n3 * n3)  # first-order renorm
         self.q0, self.q1, self.q2, self.q3 = n0 * s, n1 * s, n2 * s, n3 * s
         # specific force at mid-interval: f + 1/2 dtheta × f, then to ENU (eq. 2.23)
         mx = fx + 0.5 * (ty * fz - tz * fy)
@@ -234,18 +257,20 @@ class NavState:
     lat: float
     lon: float
     h: float
-    v: np.ndarray          # ENU [m/s]
-    q: np.ndarray          # C_b^l quaternion
+    v: np.ndarray  # ENU [m/s]
+    q: np.ndarray  # C_b^l quaternion
 
 
-def mechanize_3d(state: NavState, w_ib, f_ib, dt, *, dtype=np.float64) -> NavState:
+def mechanize_3d(
+    state: NavState, w_ib: Any, f_ib: Any, dt: Any, *, dtype: Any = np.float64
+) -> NavState:
     """Run the 3D mechanization over IMU samples w_ib [N,3] (rad/s) and f_ib [N,3]
     (m/s^2) with steps dt (scalar or [N]) from `state`; returns the final state."""
     w_ib, f_ib = np.atleast_2d(w_ib), np.atleast_2d(f_ib)
     dts = np.broadcast_to(np.asarray(dt, dtype=float), (len(w_ib),))
     sd = Strapdown(state.lat, state.lon, state.h, state.v, state.q, dtype=dtype)
     for w, fb, d in zip(w_ib.tolist(), f_ib.tolist(), dts.tolist(), strict=True):
-        sd.step(*w, *fb, d)
+        sd.step(w[0], w[1], w[2], fb[0], fb[1], fb[2], d)
     return NavState(sd.lat, sd.lon, sd.height, sd.v, sd.q)
 
 
@@ -256,11 +281,11 @@ class NavState2D:
     lat: float
     lon: float
     h: float
-    speed: float        # along the body y axis [m/s]
-    azimuth: float      # clockwise from north [rad]
+    speed: float  # along the body y axis [m/s]
+    azimuth: float  # clockwise from north [rad]
 
 
-def mechanize_2d(state: NavState2D, wz, fy, dt) -> NavState2D:
+def mechanize_2d(state: NavState2D, wz: Any, fy: Any, dt: Any) -> NavState2D:
     """Reduced 2D mechanization (eqs. 2.13–2.16): azimuth from the vertical gyro
     corrected for the Earth and transport rates, forward speed from the forward
     accelerometer, horizontal position from the speed and azimuth (level vehicle,
@@ -273,8 +298,8 @@ def mechanize_2d(state: NavState2D, wz, fy, dt) -> NavState2D:
         ve_old, vn_old = v * math.sin(az), v * math.cos(az)
         # eq. 2.13: dA/dt = -(wz - we sin(phi) - vE tan(phi)/(N+h))
         az += -(w - _WE * math.sin(lat) - ve_old * math.tan(lat) / (n + h)) * d
-        v += a * d                                          # eq. 2.14
-        ve, vn = v * math.sin(az), v * math.cos(az)         # eq. 2.15
-        lat += 0.5 * (vn_old + vn) * d / (m + h)            # eq. 2.16
+        v += a * d  # eq. 2.14
+        ve, vn = v * math.sin(az), v * math.cos(az)  # eq. 2.15
+        lat += 0.5 * (vn_old + vn) * d / (m + h)  # eq. 2.16
         lon += 0.5 * (ve_old + ve) * d / ((n + h) * math.cos(lat))
     return NavState2D(lat, lon, h, v, az)
