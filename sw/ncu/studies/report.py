@@ -1,11 +1,12 @@
-"""`ncu report`: build/report.md from the measured cycle counts and the Yosys area."""
+"""`ncu report`: build/report.md from the measured cycle counts, the Yosys area and, where
+`make timing` has measured them, the ECP5 post-route timing."""
 
 from __future__ import annotations
 
 import datetime
 
 from ncu.paths import build_dir
-from ncu.studies import area, latency
+from ncu.studies import area, latency, timing
 from ncu.studies.tables import table
 
 AREA_COLUMNS = [("configuration", "name"), ("family", "family"), ("LUTs", "luts"),
@@ -25,6 +26,18 @@ def main(args) -> int:
              "place and route), counted as in ncu/studies/area.py.",
              "# Latency", *latency.sections(markdown=True),
              "# Area", table([h for h, _ in AREA_COLUMNS], area_rows(results), markdown=True)]
+    timed = timing.all_results()
+    if timed:
+        parts += ["# Timing",
+                  f"Post-route, {timing.DEVICE_NAME}, out of context: "
+                  f"{', '.join(f'{k} {v}' for k, v in timing.tool_versions().items())}; "
+                  f"`synth_ecp5`, then nextpnr-ecp5 at a {timing.TARGET_MHZ:g} MHz target, "
+                  f"seeds {', '.join(map(str, timing.SEEDS))} (`make timing`). Fmax is "
+                  "the median of the seeds (best beside it); latency ns = cycles / median "
+                  "Fmax; LUT4 and CCU2C (2-bit carry cells) count the netlist, slice LUTs "
+                  "are nextpnr's TRELLIS_COMB (LUTs + carry halves + LUT-RAM logic); the "
+                  "critical path is the median seed's.",
+                  *timing.sections(timed, markdown=True)]
     out = build_dir() / "report.md"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n\n".join(parts) + "\n")

@@ -37,3 +37,12 @@ LATENCY = {
                  "goal <= 1,000 cycles (5 levels, soft, fastest configuration); floor about "
                  "150 (75 words in, 75 out)",
 }
+
+#: `ncu timing`: the cycles beside Fmax are one 5-level soft-threshold frame
+TIMING = {"title": "db5 de-noiser (dwt_db5_pipeline)", "cycles": "cycles",
+          "where": {"levels": 5, "mode": "soft"},
+          "fields": lambda p: {"C_WINDOW": p["C_WINDOW"], "C_DATA_WIDTH": p["C_DATA_WIDTH"],
+                               "C_MACS": p["C_MACS"],
+                               "median": "parallel" if p["C_MEDIAN_STYLE"] else "serial"},
+          "what": "one 75-sample frame, 5 levels, soft threshold, header read to status "
+                  "written"}

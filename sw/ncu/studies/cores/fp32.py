@@ -1,4 +1,4 @@
-"""IEEE-754 binary32 cores (hdl/fp/): fp32_addsub, fp32_mul, fp32_div."""
+"""IEEE-754 binary32 cores (hdl/fp/): fp32_addsub, fp32_mul, fp32_div, fp32_recip."""
 
 from ncu.studies.area import AreaConfig
 
@@ -7,9 +7,12 @@ _MUL = ["hdl/fp/fp32_mul.v", "hdl/fp/fp32_unpack.v", "hdl/fp/fp32_round.v",
         "hdl/fp/fp_valid_pipe.v", *_COMMON]
 _ADD = ["hdl/fp/fp32_addsub.v", "hdl/fp/fp_valid_pipe.v", *_COMMON]
 _DIV = ["hdl/fp/fp32_div.v", "hdl/fp/fp32_unpack.v", "hdl/fp/fp32_round.v", *_COMMON]
+_RECIP = ["hdl/fp/fp32_recip.v"]
 
 #: (radix bits, C_LATENCY) of the divider configurations
 DIV_CONFIGS = ((1, 28), (1, 29), (2, 15), (2, 16), (4, 9), (4, 10))
+#: (radix bits, C_LATENCY) of the reciprocal configurations (matinv6x6's divider)
+RECIP_CONFIGS = ((1, 29), (2, 16), (4, 9))
 
 AREA = (
     [AreaConfig(f"fp32_addsub latency {lat}", "fp32_addsub", _ADD, {"C_LATENCY": lat},
@@ -22,6 +25,10 @@ AREA = (
                   {"C_RADIX_BITS": k, "C_LATENCY": lat},
                   note="default" if (k, lat) == (2, 16) else "")
        for k, lat in DIV_CONFIGS]
+    + [AreaConfig(f"fp32_recip radix {k} latency {lat}", "fp32_recip", _RECIP,
+                  {"C_RADIX_BITS": k, "C_LATENCY": lat},
+                  note="default" if (k, lat) == (2, 16) else "")
+       for k, lat in RECIP_CONFIGS]
 )
 
 LATENCY = {
@@ -36,3 +43,7 @@ LATENCY = {
                  "latency about 13 (add), 6 (multiply with MULT18X18), 28 (divide), "
                  "subnormals flushed to zero",
 }
+
+#: `ncu timing`: the cycles beside Fmax are the latency each bench measured
+TIMING = {"title": "binary32 cores (hdl/fp)", "cycles": "latency_cycles", "unit_is_top": True,
+          "what": "latency in clocks, issue to result (sim/test_fp32.py throughput)"}

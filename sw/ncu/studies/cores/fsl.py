@@ -18,3 +18,8 @@ LATENCY = {
     "reference": "fsl_v20: a word written at edge k is readable at edge k+1; "
                  "one word per clock (depth >= 2)",
 }
+
+#: `ncu timing`: the cycles beside Fmax are the write-to-read latency
+TIMING = {"title": "FSL link (fsl_if)", "cycles": "write_to_read_latency",
+          "where": {"C_IMPL_STYLE": 0},
+          "what": "a word written at one edge is readable this many clocks later"}

@@ -67,3 +67,7 @@ LATENCY = {
                  "12,232 (SRAM + caches) / 11,021 (BRAM, 100 MHz) cycles; moving 36 words in "
                  "and 37 out over a 32-bit FSL takes 72 cycles at least",
 }
+
+#: `ncu timing`: the cycles beside Fmax are one frame, first word in to status out
+TIMING = {"title": "6x6 inverse (matinv6x6)", "cycles": "cycles",
+          "what": "one frame unstalled, first input word read -> status word written"}

@@ -98,3 +98,6 @@ LATENCY = {
                  "FIFOs, 27-clock 16x divider at 50 MHz / 115200 (+0.47%); line limit at "
                  "115200 8N1: 11,520 bytes/s",
 }
+
+#: `ncu timing`: no single cycle count per configuration (see the latency section)
+TIMING = {"title": "OPB UART (opb_uart_buffered)", "cycles": None}
