@@ -273,8 +273,11 @@ class TB(BulkBench):
         dut.ext_b.value = 0
         dut.ext_sub.value = 0
         # clocks per operation at full rate: 1 for the pipelined cores, iterations + 1
-        # for the divider
-        rate = -(-26 // harness.param("C_RADIX_BITS")) + 1 if self.op == 2 else 1
+        # for the divider (+ 1 more with its unpack register, C_LATENCY >= iterations + 4)
+        rate = 1
+        if self.op == 2:
+            iterations = -(-26 // harness.param("C_RADIX_BITS"))
+            rate = iterations + 1 + (harness.param("C_LATENCY") >= iterations + 4)
         super().__init__(dut, latency=harness.param("C_LATENCY"), rate=rate,
                          period_ns=PERIOD_NS)
 
@@ -611,10 +614,11 @@ async def throughput(dut) -> None:
 
 # ============================================================================ pytest
 DEFAULT_LATENCY = {0: 5, 1: 4, 2: 16}
-CONFIGS = ([{"C_OP": 1, "C_LATENCY": lat} for lat in (4, 1, 2, 3, 5)]
+CONFIGS = ([{"C_OP": 1, "C_LATENCY": lat} for lat in (4, 1, 2, 3, 5, 6, 7)]
            + [{"C_OP": 0, "C_LATENCY": lat} for lat in (5, 1, 2, 3, 4, 6)]
            + [{"C_OP": 2, "C_RADIX_BITS": k, "C_LATENCY": lat}
-              for k, lat in ((2, 16), (2, 15), (1, 29), (1, 28), (4, 10), (4, 9))])
+              for k, lat in ((2, 16), (2, 15), (2, 17), (2, 18), (1, 29), (1, 28), (1, 30),
+                             (1, 31), (4, 10), (4, 9), (4, 11), (4, 12))])
 
 
 def _id(cfg: dict) -> str:

@@ -14,21 +14,25 @@
 //
 // Datapath, six combinational steps; C_LATENCY picks which of them end in a register
 // (the last one always does):
-//   A   unpack, classify, compare magnitudes, swap so that |x| >= |y|, exponent difference
+//   A   unpack, classify, compare magnitudes, swap so that |x| >= |y|, exponent
+//       difference (both differences in parallel with the compare, then selected),
+//       saturated at 26
 //   B   align y: right shift by the exponent difference into 24 + guard + round bits
 //       and a sticky bit (the OR of everything shifted out)
-//   C   add or subtract the 27-bit significands (x - y >= 0 by the swap)
-//   D1  leading-zero count of the sum, limited so the exponent stays >= 1 (subnormal)
+//   C   add or subtract the 27-bit significands (x - y >= 0 by the swap); in parallel,
+//       a one-hot mask at the bit where the exponent would reach 1
+//   D1  leading-zero count of the sum ORed with that mask: the count is limited so the
+//       exponent stays >= 1 (subnormal) without a compare after it
 //   D2  normalising shift (left by that count, or right by 1 on a carry out)
 //   E   rounding increment (carry into the exponent field), overflow, special values
-//   C_LATENCY  registers after    Yosys xc3s (`ncu area --only fp32_addsub`):
-//                                 LUTs   FFs  LUT levels (worst register to register)
-//       6      A B C D1 D2 E       686   305   7 (A; B 4, C 3, D1 4, D2 4, E 3)
-//       5      A B   D1 D2 E       714   262   7
-//       4      A B   D1    E       737   221   7
-//       3        B   D1    E       742   150   9
-//       2          C       E       967    79  13
-//       1                  E       952    36  22
+//   C_LATENCY  registers after
+//       6      A B C D1 D2 E
+//       5      A B   D1 D2 E
+//       4      A B   D1    E
+//       3        B   D1    E
+//       2          C       E
+//       1                  E
+// (measured area and post-route clock: `ncu area`, `ncu timing`)
 // Default C_LATENCY = 5.
 
 `resetall
@@ -95,36 +99,43 @@ module fp32_addsub #(
 
     // x is the operand of larger magnitude (ties: a)
     wire        a_swap   = (in_a[30:0] < in_b[30:0]);
-    wire [30:0] a_x      = a_swap ? in_b[30:0] : in_a[30:0];
-    wire [30:0] a_y      = a_swap ? in_a[30:0] : in_b[30:0];
+    wire [22:0] a_x      = a_swap ? in_b[22:0] : in_a[22:0];
+    wire [22:0] a_y      = a_swap ? in_a[22:0] : in_b[22:0];
     wire        a_x_sign = a_swap ? b_sign : a_sign;
-    // exponents with subnormals at 1; ex >= ey
-    wire        a_ex_zero = (a_x[30:23] == 8'd0);
-    wire        a_ey_zero = (a_y[30:23] == 8'd0);
-    wire [7:0]  a_ex = {a_x[30:24], a_x[23] | a_ex_zero};
-    wire [7:0]  a_ey = {a_y[30:24], a_y[23] | a_ey_zero};
-    wire [7:0]  a_diff = a_ex - a_ey;
+    // exponents with subnormals at 1 (ex >= ey after the swap); both differences are
+    // computed before the swap is known, saturated at 26 (26 and more: y is all sticky)
+    wire        a_a_zero = (a_exp == 8'd0);
+    wire        a_b_zero = (b_exp == 8'd0);
+    wire [7:0]  a_ea = {a_exp[7:1], a_exp[0] | a_a_zero};
+    wire [7:0]  a_eb = {b_exp[7:1], b_exp[0] | a_b_zero};
+    wire [7:0]  a_d_ab = a_ea - a_eb;
+    wire [7:0]  a_d_ba = a_eb - a_ea;
+    wire [4:0]  a_s_ab = (a_d_ab > 8'd26) ? 5'd26 : a_d_ab[4:0];
+    wire [4:0]  a_s_ba = (a_d_ba > 8'd26) ? 5'd26 : a_d_ba[4:0];
+    wire [4:0]  a_shr  = a_swap ? a_s_ba : a_s_ab;
+    wire [7:0]  a_ex   = a_swap ? a_eb : a_ea;
+    wire        a_ex_zero = a_swap ? a_b_zero : a_a_zero;
+    wire        a_ey_zero = a_swap ? a_a_zero : a_b_zero;
     wire [23:0] a_mx = {!a_ex_zero, a_x[22:0]};
     wire [23:0] a_my = {!a_ey_zero, a_y[22:0]};
 
     // ------------------------------------------------ A -> B (optional register)
-    localparam integer WA = 6 + 8 + 8 + 24 + 24;
+    localparam integer WA = 6 + 8 + 5 + 24 + 24;
     wire [WA-1:0] sa_d = {a_spec_nan, a_spec_inv, a_spec_inf, a_inf_sign, a_x_sign,
-                          a_eff_sub, a_ex, a_diff, a_mx, a_my};
+                          a_eff_sub, a_ex, a_shr, a_mx, a_my};
     wire [WA-1:0] sa;
 
     fp_stage #(.C_WIDTH(WA), .C_REG(REGS[0] ? 1 : 0)) u_sa (
         .clk(clk), .in_d(sa_d), .out_q(sa));
 
     wire [5:0]  b_pass    = sa[WA-1 -: 6];       // {nan, inv, inf, inf sign, x sign, eff sub}
-    wire [7:0]  b_ex      = sa[56 +: 8];
-    wire [7:0]  b_diff    = sa[48 +: 8];
+    wire [7:0]  b_ex      = sa[53 +: 8];
+    wire [4:0]  b_shr     = sa[48 +: 5];
     wire [23:0] b_mx      = sa[24 +: 24];
     wire [23:0] b_my      = sa[0 +: 24];
 
     // ---------------------------------------------------------------- B: align
     // {my, guard, round} shifted right; 26 and more: everything goes to the sticky bit
-    wire [4:0]  b_shr   = (b_diff > 8'd26) ? 5'd26 : b_diff[4:0];
     wire [25:0] b_y26   = {b_my, 2'b00};
     wire [25:0] b_ys    = b_y26 >> b_shr;
     wire [25:0] b_mask  = ~({26{1'b1}} << b_shr);
@@ -149,9 +160,13 @@ module fp32_addsub #(
     // [27] carry, [26:3] significand, [2] guard, [1] round, [0] sticky
     wire [27:0] c_sum = c_eff_sub ? ({1'b0, c_x27} - {1'b0, c_y27}) :
                                     ({1'b0, c_x27} + {1'b0, c_y27});
+    // the left shift may be at most ex - 1 (then the exponent is 1: subnormal): a 1 at
+    // sum bit 26 - (ex - 1) stops the count there (no bit when ex - 1 > 26)
+    wire [7:0]  c_room  = c_ex - 8'd1;
+    wire [26:0] c_limit = (c_room > 8'd26) ? 27'd0 : (27'h400_0000 >> c_room[4:0]);
 
-    localparam integer WC = 6 + 8 + 28;
-    wire [WC-1:0] sc_d = {c_pass, c_ex, c_sum};
+    localparam integer WC = 6 + 8 + 28 + 27;
+    wire [WC-1:0] sc_d = {c_pass, c_ex, c_sum, c_limit};
     wire [WC-1:0] sc;
 
     fp_stage #(.C_WIDTH(WC), .C_REG(REGS[2] ? 1 : 0)) u_sc (
@@ -159,17 +174,18 @@ module fp32_addsub #(
 
     wire [4:0]  d_pass    = sc[WC-1 -: 5];      // {nan, inv, inf, inf sign, x sign}
     wire        d_eff_sub = sc[WC-6];
-    wire [7:0]  d_ex      = sc[28 +: 8];
-    wire [27:0] d_sum     = sc[0 +: 28];
+    wire [7:0]  d_ex      = sc[55 +: 8];
+    wire [27:0] d_sum     = sc[27 +: 28];
+    wire [26:0] d_limit   = sc[0 +: 27];
 
     // ---------------------------------------------------------------- D1: count
     wire [4:0]  d_lz;
 
-    lzc #(.C_WIDTH(27), .C_COUNT_WIDTH(5)) u_lzc (.in_data(d_sum[26:0]), .out_count(d_lz));
+    // left shift = leading zeros, at most ex - 1 (the limit bit)
+    lzc #(.C_WIDTH(27), .C_COUNT_WIDTH(5)) u_lzc (
+        .in_data(d_sum[26:0] | d_limit), .out_count(d_lz));
 
-    // left shift at most ex - 1, so that the exponent stays >= 1 (then: subnormal)
-    wire [7:0]  d_room = d_ex - 8'd1;
-    wire [4:0]  d_shl  = ({3'b000, d_lz} > d_room) ? d_room[4:0] : d_lz;
+    wire [4:0]  d_shl  = d_lz;
     wire        d_zero = (d_sum == 28'd0);
     // sign of an exact zero: -0 only for (-0) + (-0), i.e. when nothing was subtracted
     wire        d_sign = d_zero ? (d_pass[0] && !d_eff_sub) : d_pass[0];

@@ -13,22 +13,28 @@
 // inexact. Any NaN result is the quiet NaN 0x7FC00000; a signalling NaN input, 0/0 and
 // Inf/Inf raise invalid; finite nonzero / 0 gives Inf with divide-by-zero.
 //
-// Datapath: unpack and normalise both significands (fp32_unpack) into the accepting
-// register; IT = ceil(26 / C_RADIX_BITS) iteration clocks compute Q = floor(ma * 2^(NQ-1)
-// / mb), NQ = IT * C_RADIX_BITS >= 26 bits (the quotient in [0.5, 2) with 24 bits, a
-// guard bit and at least one more), the remainder's nonzero test gives the sticky bit;
-// then fp32_round denormalises, rounds and packs, with (C_LATENCY = IT + 3) or without
-// (IT + 2) a register inside it.
-//   C_RADIX_BITS  iterations  C_LATENCY  operations accepted  Yosys xc3s: LUTs  FFs  levels
-//        1            26         28      one every 27 clocks            1,143   137    11
-//                                29                                     1,093   181     8
-//        2            13         15      one every 14 clocks            1,124   136    11
-//                                16                                     1,238   180     8
-//        4             7          9      one every 8 clocks             1,250   137    11
-//                                10                                     1,252   181     9
-// (levels: worst register to register: fp32_round's first step, or at radix 4 the
-// recurrence (4 subtract-and-select steps); Yosys/ABC LUT counts move by up to ~15 %
-// with unrelated changes of the netlist's structure)
+// Datapath: unpack and normalise both significands (leading-zero count + shift) into
+// the recurrence registers; IT = ceil(26 / C_RADIX_BITS) iteration clocks compute
+// Q = floor(ma * 2^(NQ-1) / mb), NQ = IT * C_RADIX_BITS >= 26 bits (the quotient in
+// [0.5, 2) with 24 bits, a guard bit and at least one more), the remainder's nonzero
+// test gives the sticky bit; then fp32_round denormalises, rounds and packs. Two
+// quotient bits are one radix-4 digit chosen from three subtractions in parallel
+// (2r - d, 2r - 2d, 2r - 3d; 3d is formed beside the normalisation), so radix 2 is one
+// carry chain per clock and radix 4 two. C_LATENCY adds registers on the two
+// longest paths outside the recurrence:
+//   C_LATENCY  registers
+//     IT + 2   (none: fp32_round in one clock after the last iteration)
+//     IT + 3   inside fp32_round (between the rounding decision and the increment)
+//     IT + 4   and the operands as offered: the unpack is a clock of its own
+//     IT + 5   and inside fp32_round's first step (after the 1-bit normalisation)
+//   C_RADIX_BITS  iterations  C_LATENCY       operations accepted
+//        1            26      28, 29          one every 27 clocks
+//                             30, 31          one every 28 clocks
+//        2            13      15, 16          one every 14 clocks
+//                             17, 18          one every 15 clocks
+//        4             7       9, 10          one every 8 clocks
+//                             11, 12          one every 9 clocks
+// (measured area and post-route clock: `ncu area`, `ncu timing`)
 // Default: C_RADIX_BITS = 2, C_LATENCY = 16 (the default C_LATENCY is the + 3 value of
 // whatever C_RADIX_BITS is set).
 
@@ -39,8 +45,8 @@
 module fp32_div #(
     // quotient bits per clock: 1, 2 or 4
     parameter integer C_RADIX_BITS = 2,
-    // clocks from acceptance to result: ceil(26 / C_RADIX_BITS) + 2 or + 3 (table above);
-    // default + 3 (16 for the default radix)
+    // clocks from acceptance to result: ceil(26 / C_RADIX_BITS) + 2 .. + 5 (table
+    // above); default + 3 (16 for the default radix)
     parameter integer C_LATENCY = (26 + C_RADIX_BITS - 1) / C_RADIX_BITS + 3
 ) (
     input  wire        clk,
@@ -62,7 +68,9 @@ module fp32_div #(
     localparam integer K  = C_RADIX_BITS;
     localparam integer IT = (26 + K - 1) / K;
     localparam integer NQ = IT * K;
-    localparam integer ROUND_REG = (C_LATENCY == IT + 3) ? 1 : 0;
+    localparam integer ROUND_REG = (C_LATENCY >= IT + 3) ? 1 : 0;
+    localparam integer PRE       = (C_LATENCY >= IT + 4) ? 1 : 0;
+    localparam integer NORM_REG  = (C_LATENCY == IT + 5) ? 1 : 0;
     localparam integer CW = $clog2(IT);
     localparam [CW-1:0] LAST = IT[CW-1:0] - 1'b1;
 
@@ -71,60 +79,95 @@ module fp32_div #(
             $display("fp32_div: C_RADIX_BITS = %0d, must be 1, 2 or 4", C_RADIX_BITS);
             $finish;
         end
-        if (C_LATENCY != IT + 2 && C_LATENCY != IT + 3) begin
-            $display("fp32_div: C_LATENCY = %0d, must be %0d or %0d for C_RADIX_BITS = %0d",
-                     C_LATENCY, IT + 2, IT + 3, C_RADIX_BITS);
+        if (C_LATENCY < IT + 2 || C_LATENCY > IT + 5) begin
+            $display("fp32_div: C_LATENCY = %0d, must be %0d .. %0d for C_RADIX_BITS = %0d",
+                     C_LATENCY, IT + 2, IT + 5, C_RADIX_BITS);
             $finish;
         end
     end
 
     // ---------------------------------------------------------------- control
-    // busy_q: iterating (count_q = iterations done); done_q: the quotient register
-    // holds a finished quotient this clock (read by the rounding step at the next edge)
+    // busy_q: from acceptance to the last iteration (count_q = iterations done);
+    // load_q (PRE = 1): the operands are in pre_a_q / pre_b_q, the recurrence registers
+    // load their unpacked values at the next edge; done_q: the quotient register holds
+    // a finished quotient this clock (read by the rounding step at the next edge)
     reg          busy_q;
+    reg          load_q;
     reg [CW-1:0] count_q;
     reg          done_q;
+    reg          norm_valid_q;
     reg          round_valid_q;
     reg          out_valid_q;
-    wire         accept = in_valid && !busy_q && !rst;
+    wire         accept  = in_valid && !busy_q && !rst;
+    wire         iterate = busy_q && !load_q;
 
     assign in_ready = !busy_q;
 
     always @(posedge clk) begin
         if (rst) begin
             busy_q        <= 1'b0;
+            load_q        <= 1'b0;
             count_q       <= {CW{1'b0}};
             done_q        <= 1'b0;
+            norm_valid_q  <= 1'b0;
             round_valid_q <= 1'b0;
             out_valid_q   <= 1'b0;
         end else begin
+            load_q <= accept && (PRE != 0);
             if (accept) begin
                 busy_q  <= 1'b1;
                 count_q <= {CW{1'b0}};
-            end else if (busy_q) begin
+            end else if (iterate) begin
                 busy_q  <= (count_q != LAST);
                 count_q <= count_q + 1'b1;
             end
-            done_q        <= busy_q && (count_q == LAST);
-            round_valid_q <= done_q;
-            out_valid_q   <= (ROUND_REG != 0) ? round_valid_q : done_q;
+            done_q        <= iterate && (count_q == LAST);
+            norm_valid_q  <= done_q;
+            round_valid_q <= (NORM_REG != 0) ? norm_valid_q : done_q;
+            out_valid_q   <= (ROUND_REG != 0) ? round_valid_q :
+                             (NORM_REG != 0) ? norm_valid_q : done_q;
         end
     end
 
     assign out_valid = out_valid_q;
 
+    // ---------------------------------------------------------------- operands
+    // PRE = 1: registered as offered, unpacked in the next clock
+    reg  [31:0] pre_a_q;
+    reg  [31:0] pre_b_q;
+
+    always @(posedge clk) begin
+        if (accept) begin
+            pre_a_q <= in_a;
+            pre_b_q <= in_b;
+        end
+    end
+
+    wire [31:0] op_a = (PRE != 0) ? pre_a_q : in_a;
+    wire [31:0] op_b = (PRE != 0) ? pre_b_q : in_b;
+    wire        load = (PRE != 0) ? load_q : accept;
+
     // ---------------------------------------------------------------- unpack
     wire               a_sign, a_zero, a_inf, a_nan, a_snan;
     wire               b_sign, b_zero, b_inf, b_nan, b_snan;
-    wire [23:0]        a_sig, b_sig;
-    wire signed [9:0]  a_exp, b_exp;
+    wire [23:0]        a_sig, b_raw;
+    wire signed [9:0]  a_exp, b_exp_raw;
+    wire [4:0]         b_lz;
 
     fp32_unpack u_unpack_a (
-        .in_word(in_a), .out_sign(a_sign), .out_zero(a_zero), .out_inf(a_inf),
+        .in_word(op_a), .out_sign(a_sign), .out_zero(a_zero), .out_inf(a_inf),
         .out_nan(a_nan), .out_snan(a_snan), .out_sig(a_sig), .out_exp(a_exp));
-    fp32_unpack u_unpack_b (
-        .in_word(in_b), .out_sign(b_sign), .out_zero(b_zero), .out_inf(b_inf),
-        .out_nan(b_nan), .out_snan(b_snan), .out_sig(b_sig), .out_exp(b_exp));
+    // b as stored, normalised here so that 3 * b can be formed beside the count
+    fp32_unpack #(.C_NORMALISE(0)) u_unpack_b (
+        .in_word(op_b), .out_sign(b_sign), .out_zero(b_zero), .out_inf(b_inf),
+        .out_nan(b_nan), .out_snan(b_snan), .out_sig(b_raw), .out_exp(b_exp_raw));
+    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_b (.in_data(b_raw), .out_count(b_lz));
+
+    wire [23:0]       b_sig  = b_raw << b_lz;
+    wire signed [9:0] b_exp  = b_exp_raw - $signed({5'd0, b_lz});
+    // 3 * b (< 2^26 before and after the shift: b_raw < 2^(24 - lz))
+    wire [25:0]       b_raw3 = {2'b00, b_raw} + {1'b0, b_raw, 1'b0};
+    wire [25:0]       b_sig3 = b_raw3 << b_lz;
 
     wire inv_op = (a_zero && b_zero) || (a_inf && b_inf);
     // {nan, invalid, divide-by-zero, inf, zero, sign}
@@ -139,39 +182,59 @@ module fp32_div #(
                                11'sd127;
 
     // ---------------------------------------------------------------- recurrence
-    // partial remainder r < 2 * mb (25 bits); each step: quotient bit = (r >= mb),
-    // r = 2 * (r - bit * mb)
+    // partial remainder r < 2 * mb (25 bits). Radix 2 (C_RADIX_BITS = 1): quotient bit
+    // = (r >= mb), r = 2 * (r - bit * mb). Radix 4 (two bits, the same two steps): digit
+    // q = floor(2r / mb) in 0..3 from the signs of 2r - k * mb (k = 1, 2, 3), r =
+    // 2 * (2r - q * mb)
     reg  [5:0]         spec_q;
     reg  signed [10:0] exp_q;
     reg  [23:0]        div_q;
+    reg  [25:0]        div3_q;
     reg  [24:0]        rem_q;
     reg  [NQ-1:0]      quo_q;
 
-    wire [24:0] step_rem [0:K];
-    wire [K-1:0] step_bit;
-
-    assign step_rem[0] = rem_q;
+    wire [24:0]  rem_next;
+    wire [K-1:0] step_bits;
 
     genvar j;
     generate
-        for (j = 0; j < K; j = j + 1) begin : g_step
-            wire [25:0] diff = {1'b0, step_rem[j]} - {2'b00, div_q};
-            wire [24:0] kept = diff[25] ? step_rem[j] : diff[24:0];
-            assign step_bit[K-1-j] = !diff[25];
-            assign step_rem[j+1] = kept << 1;
+        if (K == 1) begin : g_radix2
+            wire [25:0] diff = {1'b0, rem_q} - {2'b00, div_q};
+            assign step_bits = !diff[25];
+            assign rem_next  = {(diff[25] ? rem_q[23:0] : diff[23:0]), 1'b0};
+            wire unused_div3 = ^div3_q;
+        end else begin : g_radix4
+            wire [24:0] r [0:K/2];
+            assign r[0] = rem_q;
+            for (j = 0; j < K / 2; j = j + 1) begin : g_digit
+                // 2r < 4 * mb < 2^26 and k * mb < 2^26: signs at bit 26
+                wire [26:0] r2 = {1'b0, r[j], 1'b0};
+                wire [26:0] t1 = r2 - {3'b000, div_q};
+                wire [26:0] t2 = r2 - {2'b00, div_q, 1'b0};
+                wire [26:0] t3 = r2 - {1'b0, div3_q};
+                // the kept value is < mb < 2^24
+                wire [23:0] kept = !t3[26] ? t3[23:0] : !t2[26] ? t2[23:0] :
+                                   !t1[26] ? t1[23:0] : r2[23:0];
+                assign step_bits[K-1-2*j -: 2] = !t3[26] ? 2'd3 : !t2[26] ? 2'd2 :
+                                                 !t1[26] ? 2'd1 : 2'd0;
+                assign r[j+1] = {kept, 1'b0};
+                wire unused_t = ^{t1[25:24], t2[25:24], t3[25:24], r2[26:24]};
+            end
+            assign rem_next = r[K/2];
         end
     endgenerate
 
     always @(posedge clk) begin
-        if (accept) begin
+        if (load) begin
             spec_q <= spec_d;
             exp_q  <= exp_d;
             div_q  <= b_sig;
+            div3_q <= b_sig3;
             rem_q  <= {1'b0, a_sig};
             quo_q  <= {NQ{1'b0}};
-        end else if (busy_q) begin
-            rem_q  <= step_rem[K];
-            quo_q  <= {quo_q[NQ-K-1:0], step_bit};
+        end else if (iterate) begin
+            rem_q  <= rem_next;
+            quo_q  <= {quo_q[NQ-K-1:0], step_bits};
         end
     end
 
@@ -190,7 +253,7 @@ module fp32_div #(
     wire [31:0]        result_d;
     wire [4:0]         flags_d;
 
-    fp32_round #(.C_REG(ROUND_REG)) u_round (
+    fp32_round #(.C_REG(ROUND_REG), .C_REG_NORM(NORM_REG)) u_round (
         .clk(clk),
         .in_nan(spec_q[5]), .in_invalid(spec_q[4]), .in_divzero(spec_q[3]),
         .in_inf(spec_q[2]), .in_zero(spec_q[1]), .in_sign(spec_q[0]),

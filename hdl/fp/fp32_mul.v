@@ -10,26 +10,31 @@
 // rounding and inexact (as x86 and SoftFloat's default). Any NaN result is the quiet
 // NaN 0x7FC00000; a signalling NaN input, 0 * Inf and Inf * 0 raise invalid.
 //
-// Datapath, five combinational steps; C_LATENCY picks which of them end in a register
+// Datapath, seven combinational steps; C_LATENCY picks which of them end in a register
 // (the last one always does):
-//   A  unpack, classify, normalise a subnormal significand (fp32_unpack: leading-zero
-//      count + shift) and add the exponents. Only one operand goes through the
-//      normaliser (a if a is subnormal, else b): if both are subnormal the product is
-//      below 2^-252 and only its being nonzero matters (it rounds to 0, inexact).
-//   B  24x24 significand product as four partial products, one MULT18X18 each
+//   A1 unpack, classify, leading-zero count of a subnormal significand, exponent sum.
+//      Only one operand goes through the normaliser (a if a is subnormal, else b): if
+//      both are subnormal the product is below 2^-252 and only its being nonzero matters
+//      (it rounds to 0, inexact).
+//   A2 normalising shift of that significand, exponent minus the count
+//   B  24x24 significand product as four partial products, one MULT18X18D each
 //      (17x17, 17x7, 7x17, 7x7 unsigned, as the multipliers are 18x18 signed)
 //   C  sum of the partial products (two 48-bit-wide carry-chain adds)
-//   D  1-bit normalisation, right shift into the subnormal range with sticky bit,
-//      rounding decision, tininess after rounding (first step of fp32_round)
+//   D0 1-bit normalisation, shift amount into the subnormal range, tininess before
+//      rounding (first step of fp32_round)
+//   D  right shift with sticky bit, rounding decision, tininess after rounding
 //   E  rounding increment (carry into the exponent field), overflow, special values
-//      (second step of fp32_round)
-//   C_LATENCY  registers after   Yosys xc3s (`ncu area --only fp32_mul`, 4 MULT18X18 each):
-//                                LUTs   FFs  LUT levels (worst register to register)
-//       5      A B C D E          915   323   9 (D; A 7, E 4)
-//       4      A B   D E          693   258   9
-//       3      A   C   E          895   167  12
-//       2        B     E          849   150  12
-//       1              E          851    37  18
+//      (last step of fp32_round)
+//   C_LATENCY  registers after
+//       7      A1 A2 B C D0 D E
+//       6      A1 A2 B C    D E
+//       5         A2 B C    D E
+//       4         A2 B      D E
+//       3         A2   C      E
+//       2            B        E
+//       1                     E
+// (1 to 5: the registers of the first version; 6 and 7 cut the two longest steps, the
+// unpack and the rounding. Measured area and post-route clock: `ncu area`, `ncu timing`.)
 // Default C_LATENCY = 4.
 
 `resetall
@@ -37,7 +42,7 @@
 `default_nettype none
 
 module fp32_mul #(
-    // pipeline depth in clocks, 1 to 5 (see the table above); default 4
+    // pipeline depth in clocks, 1 to 7 (see the table above); default 4
     parameter integer C_LATENCY = 4
 ) (
     input  wire        clk,
@@ -55,15 +60,17 @@ module fp32_mul #(
 );
 
     // ---------------------------------------------------------------- parameters
-    // bit k: step k (A=0 .. E=4) ends in a register
-    localparam [4:0] REGS = (C_LATENCY == 5) ? 5'b11111 :
-                            (C_LATENCY == 4) ? 5'b11011 :
-                            (C_LATENCY == 3) ? 5'b10101 :
-                            (C_LATENCY == 2) ? 5'b10010 : 5'b10000;
+    // bit k: step k (A1=0, A2, B, C, D0, D, E=6) ends in a register
+    localparam [6:0] REGS = (C_LATENCY == 7) ? 7'b1111111 :
+                            (C_LATENCY == 6) ? 7'b1101111 :
+                            (C_LATENCY == 5) ? 7'b1101110 :
+                            (C_LATENCY == 4) ? 7'b1100110 :
+                            (C_LATENCY == 3) ? 7'b1001010 :
+                            (C_LATENCY == 2) ? 7'b1000100 : 7'b1000000;
 
     initial begin
-        if (C_LATENCY < 1 || C_LATENCY > 5) begin
-            $display("fp32_mul: C_LATENCY = %0d, must be 1..5", C_LATENCY);
+        if (C_LATENCY < 1 || C_LATENCY > 7) begin
+            $display("fp32_mul: C_LATENCY = %0d, must be 1..7", C_LATENCY);
             $finish;
         end
     end
@@ -72,7 +79,7 @@ module fp32_mul #(
     fp_valid_pipe #(.C_LATENCY(C_LATENCY)) u_valid (
         .clk(clk), .rst(rst), .in_valid(in_valid), .out_valid(out_valid));
 
-    // ---------------------------------------------------------------- A: unpack
+    // ---------------------------------------------------------------- A1: unpack, count
     // s: the operand that is normalised (a if a is subnormal, else b), t: the other
     wire        a_subnormal = (in_a[30:23] == 8'd0);
     wire [31:0] s_word = a_subnormal ? in_a : in_b;
@@ -80,18 +87,21 @@ module fp32_mul #(
 
     wire               a_sign, a_zero, a_inf, a_nan, a_snan;
     wire               b_sign, b_zero, b_inf, b_nan, b_snan;
-    wire [23:0]        a_norm, b_norm;
+    wire [23:0]        a_sig, b_norm;
     wire signed [9:0]  a_e, b_e;
+    wire [4:0]         a_lz;
 
-    fp32_unpack #(.C_NORMALISE(1)) u_unpack_s (
+    // both as stored (a subnormal's exponent is 1); s is normalised by a_lz in A2
+    fp32_unpack #(.C_NORMALISE(0)) u_unpack_s (
         .in_word(s_word), .out_sign(a_sign), .out_zero(a_zero), .out_inf(a_inf),
-        .out_nan(a_nan), .out_snan(a_snan), .out_sig(a_norm), .out_exp(a_e));
+        .out_nan(a_nan), .out_snan(a_snan), .out_sig(a_sig), .out_exp(a_e));
     fp32_unpack #(.C_NORMALISE(0)) u_unpack_t (
         .in_word(t_word), .out_sign(b_sign), .out_zero(b_zero), .out_inf(b_inf),
         .out_nan(b_nan), .out_snan(b_snan), .out_sig(b_norm), .out_exp(b_e));
+    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc (.in_data(a_sig), .out_count(a_lz));
 
-    // biased exponent of the product if its MSB is at bit 47: -170 .. 382
-    wire signed [10:0] a_e0 = $signed({a_e[9], a_e}) + $signed({b_e[9], b_e}) - 11'sd126;
+    // biased exponent of the product if its MSB is at bit 47, before the count
+    wire signed [10:0] a_e1 = $signed({a_e[9], a_e}) + $signed({b_e[9], b_e}) - 11'sd126;
 
     wire a_res_sign = a_sign ^ b_sign;
     wire a_inv_op   = (a_inf && b_zero) || (a_zero && b_inf);
@@ -100,13 +110,31 @@ module fp32_mul #(
     wire a_spec_inf = a_inf || b_inf;
     wire a_spec_zero = a_zero || b_zero;
 
-    // ------------------------------------------------ A -> B (optional register)
+    // ------------------------------------------------ A1 -> A2 (optional register)
+    localparam integer WA1 = 5 + 11 + 5 + 48;
+    wire [WA1-1:0] sa1_d = {a_spec_nan, a_spec_inv, a_spec_inf, a_spec_zero, a_res_sign,
+                            a_e1, a_lz, a_sig, b_norm};
+    wire [WA1-1:0] sa1;
+
+    fp_stage #(.C_WIDTH(WA1), .C_REG(REGS[0] ? 1 : 0)) u_sa1 (
+        .clk(clk), .in_d(sa1_d), .out_q(sa1));
+
+    // ---------------------------------------------------------------- A2: normalise
+    wire [4:0]         n_spec = sa1[WA1-1 -: 5];
+    wire signed [10:0] n_e1   = $signed(sa1[53 +: 11]);
+    wire [4:0]         n_lz   = sa1[48 +: 5];
+    wire [23:0]        n_sig  = sa1[24 +: 24];
+    wire [23:0]        n_t    = sa1[0 +: 24];
+    wire [23:0]        n_norm = n_sig << n_lz;
+    // -170 .. 382
+    wire signed [10:0] n_e0   = n_e1 - $signed({6'd0, n_lz});
+
+    // ------------------------------------------------ A2 -> B (optional register)
     localparam integer WA = 4 + 1 + 11 + 48;
-    wire [WA-1:0] sa_d = {a_spec_nan, a_spec_inv, a_spec_inf, a_spec_zero, a_res_sign, a_e0,
-                          a_norm, b_norm};
+    wire [WA-1:0] sa_d = {n_spec, n_e0, n_norm, n_t};
     wire [WA-1:0] sa;
 
-    fp_stage #(.C_WIDTH(WA), .C_REG(REGS[0] ? 1 : 0)) u_sa (
+    fp_stage #(.C_WIDTH(WA), .C_REG(REGS[1] ? 1 : 0)) u_sa (
         .clk(clk), .in_d(sa_d), .out_q(sa));
 
     wire [4:0]  b_spec = sa[WA-1 -: 5];   // {nan, inv, inf, zero, sign}
@@ -124,7 +152,7 @@ module fp32_mul #(
     wire [WB-1:0] sb_d = {b_spec, b_e0, b_ll, b_lh, b_hl, b_hh};
     wire [WB-1:0] sb;
 
-    fp_stage #(.C_WIDTH(WB), .C_REG(REGS[1] ? 1 : 0)) u_sb (
+    fp_stage #(.C_WIDTH(WB), .C_REG(REGS[2] ? 1 : 0)) u_sb (
         .clk(clk), .in_d(sb_d), .out_q(sb));
 
     wire [4:0]  c_spec = sb[WB-1 -: 5];
@@ -143,7 +171,7 @@ module fp32_mul #(
     wire [WC-1:0] sc_d = {c_spec, c_e0, c_prod};
     wire [WC-1:0] sc;
 
-    fp_stage #(.C_WIDTH(WC), .C_REG(REGS[2] ? 1 : 0)) u_sc (
+    fp_stage #(.C_WIDTH(WC), .C_REG(REGS[3] ? 1 : 0)) u_sc (
         .clk(clk), .in_d(sc_d), .out_q(sc));
 
     wire [4:0]         d_spec = sc[WC-1 -: 5];
@@ -156,9 +184,10 @@ module fp32_mul #(
     wire [31:0]        e_result;
     wire [4:0]         e_flags;
 
-    // D: right shift into the subnormal range, rounding decision; [register: REGS[3]];
-    // E: rounding increment, overflow, special values
-    fp32_round #(.C_REG(REGS[3] ? 1 : 0)) u_round (
+    // D0: normalisation, shift amount; [register: REGS[4]]; D: right shift into the
+    // subnormal range, rounding decision; [register: REGS[5]]; E: rounding increment,
+    // overflow, special values
+    fp32_round #(.C_REG(REGS[5] ? 1 : 0), .C_REG_NORM(REGS[4] ? 1 : 0)) u_round (
         .clk(clk),
         .in_nan(d_spec[4]), .in_invalid(d_spec[3]), .in_divzero(1'b0), .in_inf(d_spec[2]),
         .in_zero(d_spec[1]), .in_sign(d_spec[0]),

@@ -18,14 +18,18 @@
 // any NaN result is 0x7FC00000, a signalling NaN raises invalid, 1/0 = Inf with
 // divide-by-zero, 1/Inf = 0.
 //
-// Datapath: accept (decode, significand, exponent), IT = ceil(27 / C_RADIX_BITS)
-// iteration clocks of a restoring recurrence giving Q = 2/M to NQ = IT * C_RADIX_BITS
-// >= 27 bits (integer bit, 23 fraction bits, up to 2 more for a subnormal result, the
-// guard bit) and the remainder (sticky), then one clock to round and pack.
+// Datapath: accept (decode, significand M and 3M, exponent), IT = ceil(27 /
+// C_RADIX_BITS) iteration clocks of a restoring recurrence giving Q = 2/M to NQ = IT *
+// C_RADIX_BITS >= 27 bits (integer bit, 23 fraction bits, up to 2 more for a subnormal
+// result, the guard bit) and the remainder (sticky), then one clock to round and pack
+// (C_LATENCY = IT + 2) or two (IT + 3: a register between the rounding decision and
+// the increment). Two quotient bits are one radix-4 digit chosen from three
+// subtractions in parallel (2r - M, 2r - 2M, 2r - 3M), so radix 2 is one carry chain
+// per clock and radix 4 two.
 //   C_RADIX_BITS  iterations  C_LATENCY  operations accepted
-//        1            27          29      one every 28 clocks
-//        2            14          16      one every 15 clocks
-//        4             7           9      one every 8 clocks
+//        1            27        29, 30    one every 28 clocks
+//        2            14        16, 17    one every 15 clocks
+//        4             7         9, 10    one every 8 clocks
 // Default: C_RADIX_BITS = 2, C_LATENCY = 16.
 
 `resetall
@@ -35,7 +39,7 @@
 module fp32_recip #(
     // quotient bits per clock: 1, 2 or 4
     parameter integer C_RADIX_BITS = 2,
-    // clocks from acceptance to result: ceil(27 / C_RADIX_BITS) + 2
+    // clocks from acceptance to result: ceil(27 / C_RADIX_BITS) + 2 or + 3
     parameter integer C_LATENCY = 16
 ) (
     input  wire        clk,
@@ -58,15 +62,16 @@ module fp32_recip #(
     localparam integer NQ = IT * K;
     localparam integer CW = $clog2(IT + 1);
     localparam [CW-1:0] LAST = IT[CW-1:0];
+    localparam integer PACK_REG = (C_LATENCY == IT + 3) ? 1 : 0;
 
     initial begin
         if (K != 1 && K != 2 && K != 4) begin
             $display("fp32_recip: C_RADIX_BITS = %0d, must be 1, 2 or 4", C_RADIX_BITS);
             $finish;
         end
-        if (C_LATENCY != IT + 2) begin
-            $display("fp32_recip: C_LATENCY = %0d, must be %0d for C_RADIX_BITS = %0d",
-                     C_LATENCY, IT + 2, C_RADIX_BITS);
+        if (C_LATENCY != IT + 2 && C_LATENCY != IT + 3) begin
+            $display("fp32_recip: C_LATENCY = %0d, must be %0d or %0d for C_RADIX_BITS = %0d",
+                     C_LATENCY, IT + 2, IT + 3, C_RADIX_BITS);
             $finish;
         end
     end
@@ -109,6 +114,7 @@ module fp32_recip #(
     reg          busy_q;
     reg [CW-1:0] count_q;       // iterations done
     reg          round_q;       // the last iteration is done: round and pack next edge
+    reg          pack_q;        // PACK_REG = 1: the rounding decision is registered
     reg          out_valid_q;
 
     assign in_ready = !busy_q;
@@ -119,10 +125,12 @@ module fp32_recip #(
             busy_q      <= 1'b0;
             count_q     <= {CW{1'b0}};
             round_q     <= 1'b0;
+            pack_q      <= 1'b0;
             out_valid_q <= 1'b0;
         end else begin
             round_q     <= busy_q && (count_q == LAST - 1'b1);
-            out_valid_q <= round_q;
+            pack_q      <= round_q;
+            out_valid_q <= (PACK_REG != 0) ? pack_q : round_q;
             if (accept) begin
                 busy_q  <= 1'b1;
                 count_q <= {CW{1'b0}};
@@ -145,28 +153,45 @@ module fp32_recip #(
     reg           exact_q;
     reg  [2:0]    cls_q;        // 0 finite, 1 NaN, 2 sNaN, 3 Inf, 4 zero, 5 huge
 
-    reg  [24:0]   r_n;
-    reg  [K-1:0]  qb_n;
-    reg  [K-1:0]  diff24;       // always 0 where it is kept (see below)
-    integer       j;
-    // each step: r >= m ? (bit 1, r - m) : (bit 0, r); then r doubles. r < 2m and r - m
-    // < m < 2^24, so bit 24 of the difference is 0 whenever it is kept.
-    always @* begin : step
-        reg [25:0] diff;
-        r_n = r_q;
-        for (j = K - 1; j >= 0; j = j - 1) begin
-            diff      = {1'b0, r_n} - {2'b00, m_q};
-            qb_n[j]   = !diff[25];
-            diff24[j] = diff[24];
-            r_n       = diff[25] ? {r_n[23:0], 1'b0} : {diff[23:0], 1'b0};
+    wire [24:0]   r_n;
+    wire [K-1:0]  qb_n;
+    reg  [25:0]   m3_q;         // 3 * m (the radix-4 digit selection)
+
+    // radix 2 (C_RADIX_BITS = 1): r >= m ? (bit 1, r - m) : (bit 0, r); then r doubles.
+    // radix 4 (two bits, the same two steps): digit q = floor(2r / m) in 0..3 from the
+    // signs of 2r - k * m (k = 1, 2, 3), r = 2 * (2r - q * m). r < 2m and the kept value
+    // is < m < 2^24 (M = 1 starts at r = 2m, but its quotient is not used: exact).
+    genvar j;
+    generate
+        if (K == 1) begin : g_radix2
+            wire [25:0] diff = {1'b0, r_q} - {2'b00, m_q};
+            assign qb_n = !diff[25];
+            assign r_n  = {(diff[25] ? r_q[23:0] : diff[23:0]), 1'b0};
+            wire unused_m3 = ^{m3_q, diff[24]};
+        end else begin : g_radix4
+            wire [24:0] r [0:K/2];
+            assign r[0] = r_q;
+            for (j = 0; j < K / 2; j = j + 1) begin : g_digit
+                wire [26:0] r2 = {1'b0, r[j], 1'b0};
+                wire [26:0] t1 = r2 - {3'b000, m_q};
+                wire [26:0] t2 = r2 - {2'b00, m_q, 1'b0};
+                wire [26:0] t3 = r2 - {1'b0, m3_q};
+                wire [23:0] kept = !t3[26] ? t3[23:0] : !t2[26] ? t2[23:0] :
+                                   !t1[26] ? t1[23:0] : r2[23:0];
+                assign qb_n[K-1-2*j -: 2] = !t3[26] ? 2'd3 : !t2[26] ? 2'd2 :
+                                            !t1[26] ? 2'd1 : 2'd0;
+                assign r[j+1] = {kept, 1'b0};
+                wire unused_t = ^{t1[25:24], t2[25:24], t3[25:24], r2[26:24]};
+            end
+            assign r_n = r[K/2];
         end
-    end
-    wire unused_diff = ^diff24;
+    endgenerate
 
     always @(posedge clk) begin
         if (accept) begin
             r_q     <= 25'h100_0000;                // 2.0
             m_q     <= d_m;
+            m3_q    <= {2'b00, d_m} + {1'b0, d_m, 1'b0};
             s_q     <= x_s;
             b_q     <= d_b;
             exact_q <= d_exact;
@@ -181,13 +206,16 @@ module fp32_recip #(
     end
 
     // ---------------------------------------------------------------- round and pack
-    // quotient bit k after the integer bit: q_q[NQ-1-k]
+    // decision: quotient bit k after the integer bit is q_q[NQ-1-k]
     wire        sticky_r = (r_q != 25'd0);
     reg  [30:0] pre;            // {exponent, fraction} before rounding
     reg         guard;
     reg         sticky;
-    reg  [31:0] res;
-    reg  [4:0]  flg;
+    reg         tiny;
+    // a result that needs no rounding (special class or M = 1) and its flags
+    reg         ov;
+    reg  [31:0] ov_res;
+    reg  [4:0]  ov_flg;
 
     always @* begin
         // normal result: fraction f1..f23, guard f24
@@ -205,35 +233,61 @@ module fp32_recip #(
             guard  = q_q[NQ-23];
             sticky = (|q_q[NQ-24:0]) || sticky_r;
         end
-        res = {s_q, pre + {30'd0, guard && (sticky || pre[0])}};
-        flg = {2'b00, (res[30:23] == 8'hFF), 1'b0, guard || sticky};
         // tiny after rounding: below 2^-126 even if the exponent were unbounded, i.e.
         // not (2/M) * 2^-127 rounding up to 2^-126 at 24 bits
-        flg[1] = (b_q == 10'd0 || b_q[9]) && (guard || sticky) &&
-                 !(b_q == 10'd0 && (&q_q[NQ-2 -: 23]) && q_q[NQ-25] &&
-                   ((|q_q[NQ-26:0]) || sticky_r || q_q[NQ-24]));
-        if (exact_q) begin
-            // M = 1: 1/x = 2^(-E) exactly, biased exponent b + 1
-            res = (b_q == 10'd254) ? {s_q, 8'hFF, 23'd0} :
-                  (b_q[9])         ? {s_q, 31'h0040_0000} :
-                                     {s_q, b_q[7:0] + 8'd1, 23'd0};
-            flg = (b_q == 10'd254) ? 5'b00101 : 5'b00000;
-        end
+        tiny = (b_q == 10'd0 || b_q[9]) && (guard || sticky) &&
+               !(b_q == 10'd0 && (&q_q[NQ-2 -: 23]) && q_q[NQ-25] &&
+                 ((|q_q[NQ-26:0]) || sticky_r || q_q[NQ-24]));
+        // M = 1: 1/x = 2^(-E) exactly, biased exponent b + 1
+        ov     = exact_q;
+        ov_res = (b_q == 10'd254) ? {s_q, 8'hFF, 23'd0} :
+                 (b_q[9])         ? {s_q, 31'h0040_0000} :
+                                    {s_q, b_q[7:0] + 8'd1, 23'd0};
+        ov_flg = (b_q == 10'd254) ? 5'b00101 : 5'b00000;
         case (cls_q)
-            3'd1: begin res = 32'h7FC0_0000;        flg = 5'b00000; end
-            3'd2: begin res = 32'h7FC0_0000;        flg = 5'b10000; end
-            3'd3: begin res = {s_q, 31'd0};         flg = 5'b00000; end
-            3'd4: begin res = {s_q, 8'hFF, 23'd0};  flg = 5'b01000; end
-            3'd5: begin res = {s_q, 8'hFF, 23'd0};  flg = 5'b00101; end
+            3'd1: begin ov = 1'b1; ov_res = 32'h7FC0_0000;       ov_flg = 5'b00000; end
+            3'd2: begin ov = 1'b1; ov_res = 32'h7FC0_0000;       ov_flg = 5'b10000; end
+            3'd3: begin ov = 1'b1; ov_res = {s_q, 31'd0};        ov_flg = 5'b00000; end
+            3'd4: begin ov = 1'b1; ov_res = {s_q, 8'hFF, 23'd0}; ov_flg = 5'b01000; end
+            3'd5: begin ov = 1'b1; ov_res = {s_q, 8'hFF, 23'd0}; ov_flg = 5'b00101; end
             default: ;
         endcase
     end
 
-    reg [31:0] res_q;
-    reg [4:0]  flg_q;
+    // PACK_REG = 1: the decision is registered, the increment and packing follow
+    localparam integer WP = 1 + 31 + 1 + 1 + 1 + 1 + 32 + 5;
+    wire [WP-1:0] pk_d = {s_q, pre, guard && (sticky || pre[0]), guard || sticky, tiny, ov,
+                          ov_res, ov_flg};
+    reg  [WP-1:0] pk_q;
 
     always @(posedge clk) begin
         if (round_q) begin
+            pk_q <= pk_d;
+        end
+    end
+
+    wire [WP-1:0] pk = (PACK_REG != 0) ? pk_q : pk_d;
+    wire        p_s       = pk[WP-1];
+    wire [30:0] p_pre     = pk[41 +: 31];
+    wire        p_inc     = pk[40];
+    wire        p_inexact = pk[39];
+    wire        p_tiny    = pk[38];
+    wire        p_ov      = pk[37];
+    wire [31:0] p_ov_res  = pk[5 +: 32];
+    wire [4:0]  p_ov_flg  = pk[0 +: 5];
+
+    // increment, overflow, selection
+    wire [30:0] mag = p_pre + {30'd0, p_inc};
+    wire [31:0] res = p_ov ? p_ov_res : {p_s, mag};
+    wire [4:0]  flg = p_ov ? p_ov_flg :
+                      {2'b00, (mag[30:23] == 8'hFF), p_tiny, p_inexact};
+
+    reg [31:0] res_q;
+    reg [4:0]  flg_q;
+    wire       load_res = (PACK_REG != 0) ? pack_q : round_q;
+
+    always @(posedge clk) begin
+        if (load_res) begin
             res_q <= res;
             flg_q <= flg;
         end

@@ -9,9 +9,11 @@
 // combinational result and flags {invalid, divide-by-zero, overflow, underflow,
 // inexact}. Underflow = tiny after rounding (as if the exponent range were unbounded)
 // and inexact.
-// Two steps; C_REG = 1 puts a register between them (its latency is then 1 clock):
-//   1  1-bit normalisation, right shift into the subnormal range (1 - exp, saturated)
-//      with sticky bit, rounding decision, tininess
+// Three steps; C_REG_NORM = 1 puts a register between the first two, C_REG = 1 one
+// between the last two (the latency is the number of registers, 0 to 2 clocks):
+//   0  1-bit normalisation, shift amount into the subnormal range (1 - exp,
+//      saturated), packed exponent, tininess before rounding
+//   1  right shift with sticky bit, rounding decision, tininess after rounding
 //   2  rounding increment (the carry runs into the exponent field), overflow, selection
 
 `resetall
@@ -20,7 +22,9 @@
 
 module fp32_round #(
     // 1: register between the shift / decision step and the increment step
-    parameter integer C_REG = 0
+    parameter integer C_REG = 0,
+    // 1: register between the normalisation step and the shift / decision step
+    parameter integer C_REG_NORM = 0
 ) (
     input  wire               clk,
 
@@ -42,13 +46,14 @@ module fp32_round #(
 );
 
     initial begin
-        if (C_REG != 0 && C_REG != 1) begin
-            $display("fp32_round: C_REG = %0d, must be 0 or 1", C_REG);
+        if ((C_REG != 0 && C_REG != 1) || (C_REG_NORM != 0 && C_REG_NORM != 1)) begin
+            $display("fp32_round: C_REG = %0d, C_REG_NORM = %0d, must be 0 or 1", C_REG,
+                     C_REG_NORM);
             $finish;
         end
     end
 
-    // ---------------------------------------------------------------- 1: shift, decide
+    // ---------------------------------------------------------------- 0: normalise
     // x: 24 significant bits and the guard bit
     wire        top    = in_x[25];
     wire [24:0] x      = top ? in_x[25:1] : in_x[24:0];
@@ -67,27 +72,44 @@ module fp32_round #(
     wire [9:0]  epk_hi = tiny_hi ? 10'd0 : e_hi[9:0] - 10'd1;
     wire [9:0]  epk_lo = tiny_lo ? 10'd0 : e_lo[9:0] - 10'd1;
 
-    wire        tiny_pre = top ? tiny_hi : tiny_lo;
-    wire [4:0]  shr    = top ? shr_hi : shr_lo;
+    wire        n_tiny_pre = top ? tiny_hi : tiny_lo;
+    wire [4:0]  n_shr      = top ? shr_hi : shr_lo;
     // exponent field minus the hidden bit (which the packing adds back): 0 .. 1022
-    wire [9:0]  epk    = top ? epk_hi : epk_lo;
-    wire [24:0] xs     = x >> shr;
-    wire [24:0] mask   = ~({25{1'b1}} << shr);
-    wire        lost   = |(x & mask);
-    wire [23:0] sig    = xs[24:1];
-    wire        guard  = xs[0];
-    wire        sticky = st_in || lost;
-    wire        round_up = guard && (sticky || sig[0]);
-    wire        inexact  = guard || sticky;
+    wire [9:0]  n_epk      = top ? epk_hi : epk_lo;
     // tininess after rounding: a value in [2^-127, 2^-126) (e = 0) that rounds to
     // 2^-126 at 24-bit precision with an unbounded exponent is not tiny
-    wire        e_zero = top ? (e_hi == 11'sd0) : (e_lo == 11'sd0);
-    wire        carry_unb = e_zero && (&x);
+    wire        n_e_zero   = top ? (e_hi == 11'sd0) : (e_lo == 11'sd0);
+
+    localparam integer WN = 6 + 25 + 1 + 1 + 5 + 10 + 1;
+    wire [WN-1:0] sn_d = {in_nan, in_invalid, in_divzero, in_inf, in_zero, in_sign, x, st_in,
+                          n_tiny_pre, n_shr, n_epk, n_e_zero};
+    wire [WN-1:0] sn;
+
+    fp_stage #(.C_WIDTH(WN), .C_REG(C_REG_NORM)) u_stage_norm (
+        .clk(clk), .in_d(sn_d), .out_q(sn));
+
+    wire [5:0]  spec     = sn[WN-1 -: 6];
+    wire [24:0] x1       = sn[18 +: 25];
+    wire        st_in1   = sn[17];
+    wire        tiny_pre = sn[16];
+    wire [4:0]  shr      = sn[11 +: 5];
+    wire [9:0]  epk      = sn[1 +: 10];
+    wire        e_zero   = sn[0];
+
+    // ---------------------------------------------------------------- 1: shift, decide
+    wire [24:0] xs     = x1 >> shr;
+    wire [24:0] mask   = ~({25{1'b1}} << shr);
+    wire        lost   = |(x1 & mask);
+    wire [23:0] sig    = xs[24:1];
+    wire        guard  = xs[0];
+    wire        sticky = st_in1 || lost;
+    wire        round_up = guard && (sticky || sig[0]);
+    wire        inexact  = guard || sticky;
+    wire        carry_unb = e_zero && (&x1);
     wire        tiny = tiny_pre && !carry_unb;
 
     localparam integer W = 6 + 10 + 24 + 3;
-    wire [W-1:0] s_d = {in_nan, in_invalid, in_divzero, in_inf, in_zero, in_sign, epk, sig,
-                        round_up, inexact, tiny};
+    wire [W-1:0] s_d = {spec, epk, sig, round_up, inexact, tiny};
     wire [W-1:0] s;
 
     fp_stage #(.C_WIDTH(W), .C_REG(C_REG)) u_stage (.clk(clk), .in_d(s_d), .out_q(s));
