@@ -230,9 +230,12 @@ module fp32_addsub #(
     wire        e_sticky   = e_norm[1] | e_norm[0];
     wire        e_round_up = e_guard && (e_sticky || e_norm[3]);
     wire        e_inexact  = e_guard || e_sticky;
-    wire [31:0] e_packed   = {1'b0, e_epk, 23'd0} + {8'd0, e_norm[26:3]} +
-                             {31'd0, e_round_up};
-    wire        e_ovf      = (e_packed[31:23] >= 9'd255);
+    wire [30:0] e_packed   = {e_epk, 23'd0} + {7'd0, e_norm[26:3]} + {30'd0, e_round_up};
+    // overflow = exponent field epk + hidden bit + carry of the rounding >= 255, from
+    // the operands beside the adder rather than after it (epk <= 254)
+    wire        e_carry    = e_round_up && (&e_norm[25:3]);
+    wire        e_ovf      = ((e_epk == 8'd254) && (e_norm[26] || e_carry)) ||
+                             ((e_epk == 8'd253) && e_norm[26] && e_carry);
 
     reg [31:0] e_result;
     reg [4:0]  e_flags;

@@ -127,8 +127,13 @@ module fp32_round #(
     wire        r_tiny     = s[0];
 
     // ---------------------------------------------------------------- 2: round, pack
-    wire [33:0] word = {1'b0, r_epk, 23'd0} + {10'd0, r_sig} + {33'd0, r_round_up};
-    wire        ovf  = (word[33:23] >= 11'd255);
+    wire [30:0] word = {r_epk[7:0], 23'd0} + {7'd0, r_sig} + {30'd0, r_round_up};
+    // overflow = exponent field epk + hidden bit + carry of the rounding >= 255, from
+    // the operands beside the adder rather than after it
+    wire        carry = r_round_up && (&r_sig[22:0]);
+    wire        ovf   = (r_epk >= 10'd255) ||
+                        ((r_epk == 10'd254) && (r_sig[23] || carry)) ||
+                        ((r_epk == 10'd253) && r_sig[23] && carry);
 
     always @* begin
         if (r_nan) begin

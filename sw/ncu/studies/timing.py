@@ -308,6 +308,7 @@ def measure(cfg: AreaConfig, *, use_cache: bool = True, jobs: int = 1, log=None)
     seeds at a time (at most MAX_JOBS: the machines have two cores)."""
     if use_cache and (hit := cached(cfg)) is not None:
         return hit
+    fp = fingerprint(cfg)  # of the sources as copied now (they may change meanwhile)
     with tempfile.TemporaryDirectory(prefix="ncu-timing-") as tmp:
         work = Path(tmp)
         netlist, _ = synthesize(cfg, work)
@@ -324,7 +325,7 @@ def measure(cfg: AreaConfig, *, use_cache: bool = True, jobs: int = 1, log=None)
         "device": DEVICE_NAME,
         "target_mhz": TARGET_MHZ,
         "tools": tool_versions(),
-        "fingerprint": fingerprint(cfg),
+        "fingerprint": fp,
         **cells,
         **summarise(runs),
         "runs": runs,
