@@ -58,19 +58,24 @@ module fp32_round #(
     wire        top    = in_x[25];
     wire [24:0] x      = top ? in_x[25:1] : in_x[24:0];
     wire        st_in  = in_sticky || (top && in_x[0]);
-    // both cases from the exponent alone (off the significand's path): exponent e,
-    // e < 1 (tiny before rounding), right shift 1 - e saturated at 31 (25 and more:
-    // all of x goes to the sticky bit), exponent field minus the hidden bit e - 1
-    wire signed [10:0] e_hi = in_exp;
-    wire signed [10:0] e_lo = in_exp - 11'sd1;
-    wire        tiny_hi = (e_hi < 11'sd1);
-    wire        tiny_lo = (e_lo < 11'sd1);
-    wire signed [10:0] shr_hi_full = 11'sd1 - e_hi;
-    wire signed [10:0] shr_lo_full = 11'sd1 - e_lo;
-    wire [4:0]  shr_hi = !tiny_hi ? 5'd0 : (shr_hi_full > 11'sd31) ? 5'd31 : shr_hi_full[4:0];
-    wire [4:0]  shr_lo = !tiny_lo ? 5'd0 : (shr_lo_full > 11'sd31) ? 5'd31 : shr_lo_full[4:0];
-    wire [9:0]  epk_hi = tiny_hi ? 10'd0 : e_hi[9:0] - 10'd1;
-    wire [9:0]  epk_lo = tiny_lo ? 10'd0 : e_lo[9:0] - 10'd1;
+    // both cases from the exponent alone (off the significand's path), each straight
+    // from in_exp (no subtraction feeds another): exponent e = in_exp (hi) or in_exp - 1
+    // (lo); e < 1 is tiny before rounding; right shift 1 - e saturated at 31 (25 and
+    // more: all of x goes to the sticky bit); exponent field minus the hidden bit e - 1
+    wire        exp_neg = in_exp[10];
+    wire        exp_0   = (in_exp == 11'sd0);
+    wire        exp_1   = (in_exp == 11'sd1);
+    wire        tiny_hi = exp_neg || exp_0;
+    wire        tiny_lo = exp_neg || exp_0 || exp_1;
+    // 1 - e > 31: in_exp < -30 (hi), in_exp < -29 (lo)
+    wire        sat_hi  = (in_exp < -11'sd30);
+    wire        sat_lo  = (in_exp < -11'sd29);
+    wire [4:0]  d_hi    = 5'd1 - in_exp[4:0];
+    wire [4:0]  d_lo    = 5'd2 - in_exp[4:0];
+    wire [4:0]  shr_hi  = !tiny_hi ? 5'd0 : sat_hi ? 5'd31 : d_hi;
+    wire [4:0]  shr_lo  = !tiny_lo ? 5'd0 : sat_lo ? 5'd31 : d_lo;
+    wire [9:0]  epk_hi  = tiny_hi ? 10'd0 : in_exp[9:0] - 10'd1;
+    wire [9:0]  epk_lo  = tiny_lo ? 10'd0 : in_exp[9:0] - 10'd2;
 
     wire        n_tiny_pre = top ? tiny_hi : tiny_lo;
     wire [4:0]  n_shr      = top ? shr_hi : shr_lo;
@@ -78,7 +83,7 @@ module fp32_round #(
     wire [9:0]  n_epk      = top ? epk_hi : epk_lo;
     // tininess after rounding: a value in [2^-127, 2^-126) (e = 0) that rounds to
     // 2^-126 at 24-bit precision with an unbounded exponent is not tiny
-    wire        n_e_zero   = top ? (e_hi == 11'sd0) : (e_lo == 11'sd0);
+    wire        n_e_zero   = top ? exp_0 : exp_1;
 
     localparam integer WN = 6 + 25 + 1 + 1 + 5 + 10 + 1;
     wire [WN-1:0] sn_d = {in_nan, in_invalid, in_divzero, in_inf, in_zero, in_sign, x, st_in,
