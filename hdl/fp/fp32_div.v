@@ -132,42 +132,55 @@ module fp32_div #(
     assign out_valid = out_valid_q;
 
     // ---------------------------------------------------------------- operands
-    // PRE = 1: registered as offered, unpacked in the next clock
+    // leading zeros of both significands as stored (0 for a normal number) from the
+    // operands as offered; PRE = 1: operands and counts registered, the normalising
+    // shifts and the exponent in the next clock
+    wire [4:0]  in_lz_a, in_lz_b;
+
+    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_a (
+        .in_data({in_a[30:23] != 8'd0, in_a[22:0]}), .out_count(in_lz_a));
+    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_b (
+        .in_data({in_b[30:23] != 8'd0, in_b[22:0]}), .out_count(in_lz_b));
+
     reg  [31:0] pre_a_q;
     reg  [31:0] pre_b_q;
+    reg  [4:0]  pre_lz_a_q;
+    reg  [4:0]  pre_lz_b_q;
 
     always @(posedge clk) begin
         if (accept) begin
-            pre_a_q <= in_a;
-            pre_b_q <= in_b;
+            pre_a_q    <= in_a;
+            pre_b_q    <= in_b;
+            pre_lz_a_q <= in_lz_a;
+            pre_lz_b_q <= in_lz_b;
         end
     end
 
     wire [31:0] op_a = (PRE != 0) ? pre_a_q : in_a;
     wire [31:0] op_b = (PRE != 0) ? pre_b_q : in_b;
+    wire [4:0]  lz_a = (PRE != 0) ? pre_lz_a_q : in_lz_a;
+    wire [4:0]  lz_b = (PRE != 0) ? pre_lz_b_q : in_lz_b;
     wire        load = (PRE != 0) ? load_q : accept;
 
     // ---------------------------------------------------------------- unpack
     wire               a_sign, a_zero, a_inf, a_nan, a_snan;
     wire               b_sign, b_zero, b_inf, b_nan, b_snan;
-    wire [23:0]        a_sig, b_raw;
-    wire signed [9:0]  a_exp, b_exp_raw;
-    wire [4:0]         b_lz;
+    wire [23:0]        a_raw, b_raw;
+    wire signed [9:0]  a_exp_raw, b_exp_raw;
 
-    fp32_unpack u_unpack_a (
+    // both as stored (a subnormal's exponent is 1), normalised here by lz_a / lz_b
+    fp32_unpack #(.C_NORMALISE(0)) u_unpack_a (
         .in_word(op_a), .out_sign(a_sign), .out_zero(a_zero), .out_inf(a_inf),
-        .out_nan(a_nan), .out_snan(a_snan), .out_sig(a_sig), .out_exp(a_exp));
-    // b as stored, normalised here so that 3 * b can be formed beside the count
+        .out_nan(a_nan), .out_snan(a_snan), .out_sig(a_raw), .out_exp(a_exp_raw));
     fp32_unpack #(.C_NORMALISE(0)) u_unpack_b (
         .in_word(op_b), .out_sign(b_sign), .out_zero(b_zero), .out_inf(b_inf),
         .out_nan(b_nan), .out_snan(b_snan), .out_sig(b_raw), .out_exp(b_exp_raw));
-    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_b (.in_data(b_raw), .out_count(b_lz));
 
-    wire [23:0]       b_sig  = b_raw << b_lz;
-    wire signed [9:0] b_exp  = b_exp_raw - $signed({5'd0, b_lz});
+    wire [23:0]       a_sig  = a_raw << lz_a;
+    wire [23:0]       b_sig  = b_raw << lz_b;
     // 3 * b (< 2^26 before and after the shift: b_raw < 2^(24 - lz))
     wire [25:0]       b_raw3 = {2'b00, b_raw} + {1'b0, b_raw, 1'b0};
-    wire [25:0]       b_sig3 = b_raw3 << b_lz;
+    wire [25:0]       b_sig3 = b_raw3 << lz_b;
 
     wire inv_op = (a_zero && b_zero) || (a_inf && b_inf);
     // {nan, invalid, divide-by-zero, inf, zero, sign}
@@ -177,9 +190,12 @@ module fp32_div #(
                          a_inf || b_zero,
                          a_zero || b_inf,
                          a_sign ^ b_sign};
-    // biased exponent of the quotient if it is in [1, 2): -149 .. 403
-    wire signed [10:0] exp_d = $signed({a_exp[9], a_exp}) - $signed({b_exp[9], b_exp}) +
-                               11'sd127;
+    // biased exponent of the quotient if it is in [1, 2): -149 .. 403, as
+    // (ea - eb + 127) + (lz_b - lz_a): the counts enter at the last addition
+    wire signed [10:0] exp_base = $signed({a_exp_raw[9], a_exp_raw}) -
+                                  $signed({b_exp_raw[9], b_exp_raw}) + 11'sd127;
+    wire signed [5:0]  lz_diff  = $signed({1'b0, lz_b}) - $signed({1'b0, lz_a});
+    wire signed [10:0] exp_d    = exp_base + {{5{lz_diff[5]}}, lz_diff};
 
     // ---------------------------------------------------------------- recurrence
     // partial remainder r < 2 * mb (25 bits). Radix 2 (C_RADIX_BITS = 1): quotient bit

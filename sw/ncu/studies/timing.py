@@ -8,6 +8,11 @@ machine runs the same tools:
   --seed N --report report.json`, for SEEDS; the placer is seeded, so the figures are
   the median and the best of the seeds.
 
+Each core is placed between a register on every input and a register on every output
+(a generated harness, `wrapper`): out of context nextpnr times register-to-register
+paths only, and some cores have unregistered inputs (fp32_mul at C_LATENCY 1 would have
+no timed path at all). The harness' FFs are not counted with the core's.
+
 Per configuration: median / best Fmax of the slowest clock, the critical path of the
 median seed (start and end cells, logic and routing delay), the netlist's LUT4, CCU2C
 (two-bit carry cells), TRELLIS_FF, MULT18X18D, DP16KD counts and nextpnr's TRELLIS_COMB
