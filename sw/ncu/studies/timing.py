@@ -36,6 +36,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
@@ -308,7 +309,13 @@ def cached(cfg: AreaConfig) -> dict | None:
     return None
 
 
-def measure(cfg: AreaConfig, *, use_cache: bool = True, jobs: int = 1, log=None) -> dict:
+def measure(
+    cfg: AreaConfig,
+    *,
+    use_cache: bool = True,
+    jobs: int = 1,
+    log: Callable[[str], None] | None = None,
+) -> dict:
     """Synthesis and place and route of one configuration over SEEDS (cached), `jobs`
     seeds at a time (at most MAX_JOBS: the machines have two cores)."""
     if use_cache and (hit := cached(cfg)) is not None:
