@@ -80,25 +80,30 @@ module fp32_mul #(
         .clk(clk), .rst(rst), .in_valid(in_valid), .out_valid(out_valid));
 
     // ---------------------------------------------------------------- A1: unpack, count
-    // s: the operand that is normalised (a if a is subnormal, else b), t: the other
+    // s: the operand that is normalised (a if a is subnormal, else b), t: the other.
+    // Everything else is symmetric in a and b, so both are unpacked and counted as
+    // offered and only the significands and the count are selected.
     wire        a_subnormal = (in_a[30:23] == 8'd0);
-    wire [31:0] s_word = a_subnormal ? in_a : in_b;
-    wire [31:0] t_word = a_subnormal ? in_b : in_a;
 
     wire               a_sign, a_zero, a_inf, a_nan, a_snan;
     wire               b_sign, b_zero, b_inf, b_nan, b_snan;
-    wire [23:0]        a_sig, b_norm;
+    wire [23:0]        a_raw, b_raw;
     wire signed [9:0]  a_e, b_e;
-    wire [4:0]         a_lz;
+    wire [4:0]         a_lz_a, a_lz_b;
 
     // both as stored (a subnormal's exponent is 1); s is normalised by a_lz in A2
-    fp32_unpack #(.C_NORMALISE(0)) u_unpack_s (
-        .in_word(s_word), .out_sign(a_sign), .out_zero(a_zero), .out_inf(a_inf),
-        .out_nan(a_nan), .out_snan(a_snan), .out_sig(a_sig), .out_exp(a_e));
-    fp32_unpack #(.C_NORMALISE(0)) u_unpack_t (
-        .in_word(t_word), .out_sign(b_sign), .out_zero(b_zero), .out_inf(b_inf),
-        .out_nan(b_nan), .out_snan(b_snan), .out_sig(b_norm), .out_exp(b_e));
-    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc (.in_data(a_sig), .out_count(a_lz));
+    fp32_unpack #(.C_NORMALISE(0)) u_unpack_a (
+        .in_word(in_a), .out_sign(a_sign), .out_zero(a_zero), .out_inf(a_inf),
+        .out_nan(a_nan), .out_snan(a_snan), .out_sig(a_raw), .out_exp(a_e));
+    fp32_unpack #(.C_NORMALISE(0)) u_unpack_b (
+        .in_word(in_b), .out_sign(b_sign), .out_zero(b_zero), .out_inf(b_inf),
+        .out_nan(b_nan), .out_snan(b_snan), .out_sig(b_raw), .out_exp(b_e));
+    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_a (.in_data(a_raw), .out_count(a_lz_a));
+    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_b (.in_data(b_raw), .out_count(a_lz_b));
+
+    wire [23:0] a_sig  = a_subnormal ? a_raw : b_raw;
+    wire [23:0] b_norm = a_subnormal ? b_raw : a_raw;
+    wire [4:0]  a_lz   = a_subnormal ? a_lz_a : a_lz_b;
 
     // biased exponent of the product if its MSB is at bit 47, before the count
     wire signed [10:0] a_e1 = $signed({a_e[9], a_e}) + $signed({b_e[9], b_e}) - 11'sd126;
