@@ -136,16 +136,19 @@ module fp32_div #(
     // operands as offered; PRE = 1: operands and counts registered, the normalising
     // shifts and the exponent in the next clock
     wire [4:0]  in_lz_a, in_lz_b;
+    // 3 * b's significand as stored, beside the counts (< 2^26)
+    wire [23:0] in_sig_b = {in_b[30:23] != 8'd0, in_b[22:0]};
+    wire [25:0] in_b3    = {2'b00, in_sig_b} + {1'b0, in_sig_b, 1'b0};
 
     lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_a (
         .in_data({in_a[30:23] != 8'd0, in_a[22:0]}), .out_count(in_lz_a));
-    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_b (
-        .in_data({in_b[30:23] != 8'd0, in_b[22:0]}), .out_count(in_lz_b));
+    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_b (.in_data(in_sig_b), .out_count(in_lz_b));
 
     reg  [31:0] pre_a_q;
     reg  [31:0] pre_b_q;
     reg  [4:0]  pre_lz_a_q;
     reg  [4:0]  pre_lz_b_q;
+    reg  [25:0] pre_b3_q;
 
     always @(posedge clk) begin
         if (accept) begin
@@ -153,6 +156,7 @@ module fp32_div #(
             pre_b_q    <= in_b;
             pre_lz_a_q <= in_lz_a;
             pre_lz_b_q <= in_lz_b;
+            pre_b3_q   <= in_b3;
         end
     end
 
@@ -160,6 +164,7 @@ module fp32_div #(
     wire [31:0] op_b = (PRE != 0) ? pre_b_q : in_b;
     wire [4:0]  lz_a = (PRE != 0) ? pre_lz_a_q : in_lz_a;
     wire [4:0]  lz_b = (PRE != 0) ? pre_lz_b_q : in_lz_b;
+    wire [25:0] b3   = (PRE != 0) ? pre_b3_q : in_b3;
     wire        load = (PRE != 0) ? load_q : accept;
 
     // ---------------------------------------------------------------- unpack
@@ -179,8 +184,7 @@ module fp32_div #(
     wire [23:0]       a_sig  = a_raw << lz_a;
     wire [23:0]       b_sig  = b_raw << lz_b;
     // 3 * b (< 2^26 before and after the shift: b_raw < 2^(24 - lz))
-    wire [25:0]       b_raw3 = {2'b00, b_raw} + {1'b0, b_raw, 1'b0};
-    wire [25:0]       b_sig3 = b_raw3 << lz_b;
+    wire [25:0]       b_sig3 = b3 << lz_b;
 
     wire inv_op = (a_zero && b_zero) || (a_inf && b_inf);
     // {nan, invalid, divide-by-zero, inf, zero, sign}
