@@ -6,7 +6,7 @@ from __future__ import annotations
 import datetime
 
 from ncu.paths import build_dir
-from ncu.studies import area, latency, timing
+from ncu.studies import area, budget, latency, timing
 from ncu.studies.tables import table
 
 AREA_COLUMNS = [("configuration", "name"), ("family", "family"), ("LUTs", "luts"),
@@ -25,7 +25,8 @@ def main(args) -> int:
              "are exact simulation counts; area is Yosys 0.23 `synth_xilinx -flatten` (no "
              "place and route), counted as in ncu/studies/area.py.",
              "# Latency", *latency.sections(markdown=True),
-             "# Area", table([h for h, _ in AREA_COLUMNS], area_rows(results), markdown=True)]
+             "# Area", table([h for h, _ in AREA_COLUMNS], area_rows(results), markdown=True),
+             "# Per-epoch budget (ncu_top, hardware in the loop)", *budget.sections()]
     timed = timing.all_results()
     if timed:
         parts += ["# Timing",
