@@ -27,14 +27,15 @@
 //      (last step of fp32_round)
 //   C_LATENCY  registers after
 //       7      A1 A2 B C D0 D E
-//       6      A1 A2 B C    D E
+//       6         A2 B C D0 D E
 //       5         A2 B C    D E
 //       4         A2 B      D E
 //       3         A2   C      E
 //       2            B        E
 //       1                     E
-// (1 to 5: the registers of the first version; 6 and 7 cut the two longest steps, the
-// unpack and the rounding. Measured area and post-route clock: `ncu area`, `ncu timing`.)
+// (1 to 5: the registers of the first version; 6 cuts the rounding's first step off,
+// which is what limits 5; 7 also cuts the unpack. Measured area and post-route clock:
+// `ncu area`, `ncu timing`.)
 // Default C_LATENCY = 4.
 
 `resetall
@@ -62,7 +63,7 @@ module fp32_mul #(
     // ---------------------------------------------------------------- parameters
     // bit k: step k (A1=0, A2, B, C, D0, D, E=6) ends in a register
     localparam [6:0] REGS = (C_LATENCY == 7) ? 7'b1111111 :
-                            (C_LATENCY == 6) ? 7'b1101111 :
+                            (C_LATENCY == 6) ? 7'b1111110 :
                             (C_LATENCY == 5) ? 7'b1101110 :
                             (C_LATENCY == 4) ? 7'b1100110 :
                             (C_LATENCY == 3) ? 7'b1001010 :
