@@ -751,9 +751,11 @@ def test_matinv_fp_latencies(cfg: dict) -> None:
     _run(cfg, ["frames", "directed"])
 
 
-@pytest.mark.parametrize("radix", [1, 2, 4], ids=lambda r: f"radix{r}")
-def test_matinv_recip(radix: int) -> None:
-    latency = -(-27 // radix) + 2
+@pytest.mark.parametrize("radix,extra", [(1, 2), (2, 2), (4, 2), (1, 3), (2, 3), (4, 3)],
+                         ids=lambda v: str(v))
+def test_matinv_recip(radix: int, extra: int) -> None:
+    """fp32_recip at C_LATENCY = iterations + 2 and + 3 (a register inside its rounding)."""
+    latency = -(-27 // radix) + extra
     _run_tb("fp", "sim_recip",
             {"C_RADIX_BITS": radix, "C_LATENCY": latency}, ["recip_vectors", "recip_stream"])
 

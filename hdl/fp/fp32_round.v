@@ -9,9 +9,11 @@
 // combinational result and flags {invalid, divide-by-zero, overflow, underflow,
 // inexact}. Underflow = tiny after rounding (as if the exponent range were unbounded)
 // and inexact.
-// Two steps; C_REG = 1 puts a register between them (its latency is then 1 clock):
-//   1  1-bit normalisation, right shift into the subnormal range (1 - exp, saturated)
-//      with sticky bit, rounding decision, tininess
+// Three steps; C_REG_NORM = 1 puts a register between the first two, C_REG = 1 one
+// between the last two (the latency is the number of registers, 0 to 2 clocks):
+//   0  1-bit normalisation, shift amount into the subnormal range (1 - exp,
+//      saturated), packed exponent, tininess before rounding
+//   1  right shift with sticky bit, rounding decision, tininess after rounding
 //   2  rounding increment (the carry runs into the exponent field), overflow, selection
 
 `resetall
@@ -20,7 +22,9 @@
 
 module fp32_round #(
     // 1: register between the shift / decision step and the increment step
-    parameter integer C_REG = 0
+    parameter integer C_REG = 0,
+    // 1: register between the normalisation step and the shift / decision step
+    parameter integer C_REG_NORM = 0
 ) (
     input  wire               clk,
 
@@ -42,52 +46,75 @@ module fp32_round #(
 );
 
     initial begin
-        if (C_REG != 0 && C_REG != 1) begin
-            $display("fp32_round: C_REG = %0d, must be 0 or 1", C_REG);
+        if ((C_REG != 0 && C_REG != 1) || (C_REG_NORM != 0 && C_REG_NORM != 1)) begin
+            $display("fp32_round: C_REG = %0d, C_REG_NORM = %0d, must be 0 or 1", C_REG,
+                     C_REG_NORM);
             $finish;
         end
     end
 
-    // ---------------------------------------------------------------- 1: shift, decide
+    // ---------------------------------------------------------------- 0: normalise
     // x: 24 significant bits and the guard bit
     wire        top    = in_x[25];
     wire [24:0] x      = top ? in_x[25:1] : in_x[24:0];
     wire        st_in  = in_sticky || (top && in_x[0]);
-    // both cases from the exponent alone (off the significand's path): exponent e,
-    // e < 1 (tiny before rounding), right shift 1 - e saturated at 31 (25 and more:
-    // all of x goes to the sticky bit), exponent field minus the hidden bit e - 1
-    wire signed [10:0] e_hi = in_exp;
-    wire signed [10:0] e_lo = in_exp - 11'sd1;
-    wire        tiny_hi = (e_hi < 11'sd1);
-    wire        tiny_lo = (e_lo < 11'sd1);
-    wire signed [10:0] shr_hi_full = 11'sd1 - e_hi;
-    wire signed [10:0] shr_lo_full = 11'sd1 - e_lo;
-    wire [4:0]  shr_hi = !tiny_hi ? 5'd0 : (shr_hi_full > 11'sd31) ? 5'd31 : shr_hi_full[4:0];
-    wire [4:0]  shr_lo = !tiny_lo ? 5'd0 : (shr_lo_full > 11'sd31) ? 5'd31 : shr_lo_full[4:0];
-    wire [9:0]  epk_hi = tiny_hi ? 10'd0 : e_hi[9:0] - 10'd1;
-    wire [9:0]  epk_lo = tiny_lo ? 10'd0 : e_lo[9:0] - 10'd1;
+    // both cases from the exponent alone (off the significand's path), each straight
+    // from in_exp (no subtraction feeds another): exponent e = in_exp (hi) or in_exp - 1
+    // (lo); e < 1 is tiny before rounding; right shift 1 - e saturated at 31 (25 and
+    // more: all of x goes to the sticky bit); exponent field minus the hidden bit e - 1
+    wire        exp_neg = in_exp[10];
+    wire        exp_0   = (in_exp == 11'sd0);
+    wire        exp_1   = (in_exp == 11'sd1);
+    wire        tiny_hi = exp_neg || exp_0;
+    wire        tiny_lo = exp_neg || exp_0 || exp_1;
+    // 1 - e > 31: in_exp < -30 (hi), in_exp < -29 (lo)
+    wire        sat_hi  = (in_exp < -11'sd30);
+    wire        sat_lo  = (in_exp < -11'sd29);
+    wire [4:0]  d_hi    = 5'd1 - in_exp[4:0];
+    wire [4:0]  d_lo    = 5'd2 - in_exp[4:0];
+    wire [4:0]  shr_hi  = !tiny_hi ? 5'd0 : sat_hi ? 5'd31 : d_hi;
+    wire [4:0]  shr_lo  = !tiny_lo ? 5'd0 : sat_lo ? 5'd31 : d_lo;
+    wire [9:0]  epk_hi  = tiny_hi ? 10'd0 : in_exp[9:0] - 10'd1;
+    wire [9:0]  epk_lo  = tiny_lo ? 10'd0 : in_exp[9:0] - 10'd2;
 
-    wire        tiny_pre = top ? tiny_hi : tiny_lo;
-    wire [4:0]  shr    = top ? shr_hi : shr_lo;
+    wire        n_tiny_pre = top ? tiny_hi : tiny_lo;
+    wire [4:0]  n_shr      = top ? shr_hi : shr_lo;
     // exponent field minus the hidden bit (which the packing adds back): 0 .. 1022
-    wire [9:0]  epk    = top ? epk_hi : epk_lo;
-    wire [24:0] xs     = x >> shr;
-    wire [24:0] mask   = ~({25{1'b1}} << shr);
-    wire        lost   = |(x & mask);
-    wire [23:0] sig    = xs[24:1];
-    wire        guard  = xs[0];
-    wire        sticky = st_in || lost;
-    wire        round_up = guard && (sticky || sig[0]);
-    wire        inexact  = guard || sticky;
+    wire [9:0]  n_epk      = top ? epk_hi : epk_lo;
     // tininess after rounding: a value in [2^-127, 2^-126) (e = 0) that rounds to
     // 2^-126 at 24-bit precision with an unbounded exponent is not tiny
-    wire        e_zero = top ? (e_hi == 11'sd0) : (e_lo == 11'sd0);
-    wire        carry_unb = e_zero && (&x);
+    wire        n_e_zero   = top ? exp_0 : exp_1;
+
+    localparam integer WN = 6 + 25 + 1 + 1 + 5 + 10 + 1;
+    wire [WN-1:0] sn_d = {in_nan, in_invalid, in_divzero, in_inf, in_zero, in_sign, x, st_in,
+                          n_tiny_pre, n_shr, n_epk, n_e_zero};
+    wire [WN-1:0] sn;
+
+    fp_stage #(.C_WIDTH(WN), .C_REG(C_REG_NORM)) u_stage_norm (
+        .clk(clk), .in_d(sn_d), .out_q(sn));
+
+    wire [5:0]  spec     = sn[WN-1 -: 6];
+    wire [24:0] x1       = sn[18 +: 25];
+    wire        st_in1   = sn[17];
+    wire        tiny_pre = sn[16];
+    wire [4:0]  shr      = sn[11 +: 5];
+    wire [9:0]  epk      = sn[1 +: 10];
+    wire        e_zero   = sn[0];
+
+    // ---------------------------------------------------------------- 1: shift, decide
+    wire [24:0] xs     = x1 >> shr;
+    wire [24:0] mask   = ~({25{1'b1}} << shr);
+    wire        lost   = |(x1 & mask);
+    wire [23:0] sig    = xs[24:1];
+    wire        guard  = xs[0];
+    wire        sticky = st_in1 || lost;
+    wire        round_up = guard && (sticky || sig[0]);
+    wire        inexact  = guard || sticky;
+    wire        carry_unb = e_zero && (&x1);
     wire        tiny = tiny_pre && !carry_unb;
 
     localparam integer W = 6 + 10 + 24 + 3;
-    wire [W-1:0] s_d = {in_nan, in_invalid, in_divzero, in_inf, in_zero, in_sign, epk, sig,
-                        round_up, inexact, tiny};
+    wire [W-1:0] s_d = {spec, epk, sig, round_up, inexact, tiny};
     wire [W-1:0] s;
 
     fp_stage #(.C_WIDTH(W), .C_REG(C_REG)) u_stage (.clk(clk), .in_d(s_d), .out_q(s));
@@ -105,8 +132,13 @@ module fp32_round #(
     wire        r_tiny     = s[0];
 
     // ---------------------------------------------------------------- 2: round, pack
-    wire [33:0] word = {1'b0, r_epk, 23'd0} + {10'd0, r_sig} + {33'd0, r_round_up};
-    wire        ovf  = (word[33:23] >= 11'd255);
+    wire [30:0] word = {r_epk[7:0], 23'd0} + {7'd0, r_sig} + {30'd0, r_round_up};
+    // overflow = exponent field epk + hidden bit + carry of the rounding >= 255, from
+    // the operands beside the adder rather than after it
+    wire        carry = r_round_up && (&r_sig[22:0]);
+    wire        ovf   = (r_epk >= 10'd255) ||
+                        ((r_epk == 10'd254) && (r_sig[23] || carry)) ||
+                        ((r_epk == 10'd253) && r_sig[23] && carry);
 
     always @* begin
         if (r_nan) begin

@@ -1,9 +1,12 @@
-"""IEEE-754 binary32 cores (hdl/fp/): fp32_addsub, fp32_mul, fp32_div."""
+"""IEEE-754 binary32 cores (hdl/fp/): fp32_addsub, fp32_mul, fp32_div, fp32_recip."""
 
 from ncu.studies.area import AreaConfig
 
 #: (radix bits, C_LATENCY) of the divider configurations
-DIV_CONFIGS = ((1, 28), (1, 29), (2, 15), (2, 16), (4, 9), (4, 10))
+DIV_CONFIGS = ((1, 28), (1, 29), (1, 30), (1, 31), (2, 15), (2, 16), (2, 17), (2, 18),
+               (4, 9), (4, 10), (4, 11), (4, 12))
+#: (radix bits, C_LATENCY) of the reciprocal configurations (matinv6x6's divider)
+RECIP_CONFIGS = ((1, 29), (1, 30), (2, 16), (2, 17), (4, 9), (4, 10))
 
 AREA = (
     [
@@ -24,7 +27,7 @@ AREA = (
             parameters={"C_LATENCY": lat},
             note="default" if lat == 4 else "",
         )
-        for lat in (1, 2, 3, 4, 5)
+        for lat in (1, 2, 3, 4, 5, 6, 7)
     ]
     + [
         AreaConfig(
@@ -35,6 +38,16 @@ AREA = (
             note="default" if (k, lat) == (2, 16) else "",
         )
         for k, lat in DIV_CONFIGS
+    ]
+    + [
+        AreaConfig(
+            f"fp32_recip radix {k} latency {lat}",
+            "fp",
+            unit="fp32_recip",
+            parameters={"C_RADIX_BITS": k, "C_LATENCY": lat},
+            note="default" if (k, lat) == (2, 16) else "",
+        )
+        for k, lat in RECIP_CONFIGS
     ]
 )
 
@@ -55,3 +68,7 @@ LATENCY = {
     "latency about 13 (add), 6 (multiply with MULT18X18), 28 (divide), "
     "subnormals flushed to zero",
 }
+
+#: `ncu timing`: the cycles beside Fmax are the latency each bench measured
+TIMING = {"title": "binary32 cores (hdl/fp)", "cycles": "latency_cycles", "unit_is_top": True,
+          "what": "latency in clocks, issue to result (sim/test_fp32.py throughput)"}
