@@ -60,8 +60,11 @@ MAX_SHOWN = 20
 
 # ============================================================================ vectors
 def _pack(sign: np.ndarray, exp: np.ndarray, frac: np.ndarray) -> np.ndarray:
-    return ((sign.astype(np.uint32) << np.uint32(31)) | (exp.astype(np.uint32) << np.uint32(23))
-            | frac.astype(np.uint32))
+    return (
+        (sign.astype(np.uint32) << np.uint32(31))
+        | (exp.astype(np.uint32) << np.uint32(23))
+        | frac.astype(np.uint32)
+    )
 
 
 def random_vectors(op: str, n: int, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
@@ -86,18 +89,18 @@ def random_vectors(op: str, n: int, rng: np.random.Generator) -> tuple[np.ndarra
     same = k & (rng.integers(0, 2, n) == 1)
     low_mask = (np.uint32(1) << keep.astype(np.uint32)) - np.uint32(1)
     fb[same] = (fa[same] & ~low_mask[same]) | (fb[same] & low_mask[same])
-    if op in ("add", "sub"):          # opposite effective signs: cancellation
+    if op in ("add", "sub"):  # opposite effective signs: cancellation
         sb[k] = sa[k] ^ (1 if op == "add" else 0)
 
     # 2: near the underflow threshold; 3: near the overflow threshold
     for kind, lo, hi in ((2, -30, 3), (3, 250, 258)):
         m = kinds == kind
-        target = rng.integers(lo, hi, n)           # biased exponent of the result
-        if op == "mul":                            # ea + eb - 127 = target
+        target = rng.integers(lo, hi, n)  # biased exponent of the result
+        if op == "mul":  # ea + eb - 127 = target
             eb[m] = np.clip(target[m] + 127 - ea[m], 0, 254)
-        elif op == "div":                          # ea - eb + 127 = target
+        elif op == "div":  # ea - eb + 127 = target
             eb[m] = np.clip(ea[m] + 127 - target[m], 0, 254)
-        else:                                      # both operands near the target
+        else:  # both operands near the target
             ea[m] = np.clip(target[m] + rng.integers(-1, 2, n)[m], 0, 254)
             eb[m] = np.clip(target[m] + rng.integers(-3, 1, n)[m], 0, 254)
             if kind == 3:
@@ -120,7 +123,7 @@ def random_vectors(op: str, n: int, rng: np.random.Generator) -> tuple[np.ndarra
     e_a = rng.integers(100, 155, n)
     e_b = rng.integers(100, 155, n)
     xa, xb = _pack(sa, e_a, short_a), _pack(sb, e_b, short_b)
-    if op == "div":                        # a = q * b exactly, so that a / b = q
+    if op == "div":  # a = q * b exactly, so that a / b = q
         with np.errstate(all="ignore"):
             xa = fp32.as_bits(fp32.as_float(xa) * fp32.as_float(xb))
     a[m], b[m] = xa[m], xb[m]
@@ -128,9 +131,15 @@ def random_vectors(op: str, n: int, rng: np.random.Generator) -> tuple[np.ndarra
     # 6: a special operand (Inf, 0, quiet or signalling NaN with a random payload)
     m = kinds == 6
     payload = rng.integers(1, 1 << 22, n).astype(np.uint32)
-    spec = np.choose(rng.integers(0, 4, n),
-                     [np.full(n, fp32.INF, np.uint32), np.zeros(n, np.uint32),
-                      np.uint32(fp32.QNAN) | payload, np.uint32(fp32.INF) | payload])
+    spec = np.choose(
+        rng.integers(0, 4, n),
+        [
+            np.full(n, fp32.INF, np.uint32),
+            np.zeros(n, np.uint32),
+            np.uint32(fp32.QNAN) | payload,
+            np.uint32(fp32.INF) | payload,
+        ],
+    )
     spec |= sa.astype(np.uint32) << np.uint32(31)
     first = rng.integers(0, 2, n) == 1
     a[m & first] = spec[m & first]
@@ -157,7 +166,7 @@ def directed_vectors(op: str, rng: np.random.Generator) -> tuple[np.ndarray, np.
         b_list.append(np.asarray(b, dtype=np.uint32))
 
     n = 400
-    sign = (rng.integers(0, 2, n).astype(np.uint32) << np.uint32(31))
+    sign = rng.integers(0, 2, n).astype(np.uint32) << np.uint32(31)
     exps = rng.integers(30, 220, n).astype(np.uint32)
     fracs = rng.integers(0, 1 << 23, n).astype(np.uint32)
     normals = sign | (exps << np.uint32(23)) | fracs
@@ -190,8 +199,10 @@ def directed_vectors(op: str, rng: np.random.Generator) -> tuple[np.ndarray, np.
             sig = rng.integers(1 << 23, (1 << 25) // 3, n).astype(np.uint32)
             e1 = rng.integers(100, 150, n).astype(np.uint32)
             e2 = rng.integers(100, 150, n).astype(np.uint32)
-            add(sign | (e1 << np.uint32(23)) | (sig & np.uint32(0x7FFFFF)),
-                (e2 << np.uint32(23)) | np.uint32(0x400000))
+            add(
+                sign | (e1 << np.uint32(23)) | (sig & np.uint32(0x7FFFFF)),
+                (e2 << np.uint32(23)) | np.uint32(0x400000),
+            )
         else:
             # subnormal halfway cases: odd multiples of 2^-149 divided by 2 and 4
             odd = (rng.integers(0, 1 << 21, n).astype(np.uint32) << np.uint32(1)) | np.uint32(1)
@@ -200,13 +211,21 @@ def directed_vectors(op: str, rng: np.random.Generator) -> tuple[np.ndarray, np.
             # (2 - 2^-23) 2^e / 2^(e+127): a halfway case just below 2^-126, which rounds
             # up to the smallest normal; near it, below and above
             e = rng.integers(1, 127, n).astype(np.uint32)
-            top = sign | (e << np.uint32(23)) | (np.uint32(0x7FFFFF) - rng.integers(0, 3, n)
-                                                 .astype(np.uint32))
+            top = (
+                sign
+                | (e << np.uint32(23))
+                | (np.uint32(0x7FFFFF) - rng.integers(0, 3, n).astype(np.uint32))
+            )
             add(top, (e + np.uint32(127)) << np.uint32(23))
-        for target in (2.0 ** float(rng.integers(-20, 20)), 1.0, 3.4028234663852886e38,
-                       2.0 ** -126, 2.0 ** -140):
+        for target in (
+            2.0 ** float(rng.integers(-20, 20)),
+            1.0,
+            3.4028234663852886e38,
+            2.0**-126,
+            2.0**-140,
+        ):
             add(normals, _near(rng, normals, target, op))
-        pow2 = (rng.integers(60, 190, n).astype(np.uint32) << np.uint32(23))
+        pow2 = rng.integers(60, 190, n).astype(np.uint32) << np.uint32(23)
         ints = fp32.as_bits(rng.integers(1, 1 << 12, n).astype(np.float32))
         if op == "mul":
             add(normals, pow2)
@@ -230,8 +249,15 @@ REQUIRED_CLASSES = {
 
 
 # ============================================================================ checking
-def check_results(log, op_of: np.ndarray, ops: tuple[str, ...], a: np.ndarray, b: np.ndarray,
-                  res: np.ndarray, flags: np.ndarray) -> int:
+def check_results(
+    log,
+    op_of: np.ndarray,
+    ops: tuple[str, ...],
+    a: np.ndarray,
+    b: np.ndarray,
+    res: np.ndarray,
+    flags: np.ndarray,
+) -> int:
     """Compare hardware results with NumPy (bits; NaN: the hardware must give QNAN) and
     SoftFloat (bits and flags). Returns the number of vectors checked; fails on any
     mismatch (the first MAX_SHOWN are logged)."""
@@ -249,10 +275,18 @@ def check_results(log, op_of: np.ndarray, ops: tuple[str, ...], a: np.ndarray, b
         ok_sf = np.where(fp32.is_nan(sf_bits), ref_nan, sf_bits == ref)
         ok_flags = f == sf_flags
         bad = ~(ok_np & ok_sf & ok_flags)
-        for j in np.flatnonzero(bad)[:max(0, MAX_SHOWN - bad_total)]:
-            log.error("%s %08x %08x: hw %08x %s, numpy %08x, softfloat %08x %s", op, xa[j],
-                      xb[j], r[j], fp32.flag_text(int(f[j])), ref[j], sf_bits[j],
-                      fp32.flag_text(int(sf_flags[j])))
+        for j in np.flatnonzero(bad)[: max(0, MAX_SHOWN - bad_total)]:
+            log.error(
+                "%s %08x %08x: hw %08x %s, numpy %08x, softfloat %08x %s",
+                op,
+                xa[j],
+                xb[j],
+                r[j],
+                fp32.flag_text(int(f[j])),
+                ref[j],
+                sf_bits[j],
+                fp32.flag_text(int(sf_flags[j])),
+            )
         bad_total += int(bad.sum())
         checked += int(sel.sum())
     assert bad_total == 0, f"{bad_total} of {checked} vectors wrong"
@@ -277,11 +311,11 @@ class TB(BulkBench):
         if self.op == 2:
             iterations = -(-26 // harness.param("C_RADIX_BITS"))
             rate = iterations + 1 + (harness.param("C_LATENCY") >= iterations + 4)
-        super().__init__(dut, latency=harness.param("C_LATENCY"), rate=rate,
-                         period_ns=PERIOD_NS)
+        super().__init__(dut, latency=harness.param("C_LATENCY"), rate=rate, period_ns=PERIOD_NS)
 
-    async def bulk(self, sub: np.ndarray, a: np.ndarray, b: np.ndarray,
-                   gaps: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    async def bulk(
+        self, sub: np.ndarray, a: np.ndarray, b: np.ndarray, gaps: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
         """(result, flags) of vectors run through tb_bulk's memory (sub: 1 for a - b)."""
         return await super().bulk([(sub, 2), (a, 8), (b, 8)], gaps)
 
@@ -292,8 +326,14 @@ def _bulk_gaps(rng: np.random.Generator, n: int) -> np.ndarray:
     return np.where(rng.random(n) < 0.8, 0, g).astype(np.int64)
 
 
-async def run_checked(tb: TB, rng: np.random.Generator, a: np.ndarray, b: np.ndarray,
-                      op_of: np.ndarray, coverage: dict | None = None) -> int:
+async def run_checked(
+    tb: TB,
+    rng: np.random.Generator,
+    a: np.ndarray,
+    b: np.ndarray,
+    op_of: np.ndarray,
+    coverage: dict | None = None,
+) -> int:
     sub = (op_of == 1).astype(np.int64) if tb.op == 0 else np.zeros(len(a), dtype=np.int64)
     res, flg = await tb.bulk(sub, a, b, _bulk_gaps(rng, len(a)))
     checked = check_results(tb.log, op_of, tb.ops, a, b, res, flg)
@@ -306,8 +346,9 @@ async def run_checked(tb: TB, rng: np.random.Generator, a: np.ndarray, b: np.nda
     return checked
 
 
-def outcome_classes(op: str, a: np.ndarray, b: np.ndarray, res: np.ndarray,
-                    flags: np.ndarray) -> dict[str, np.ndarray]:
+def outcome_classes(
+    op: str, a: np.ndarray, b: np.ndarray, res: np.ndarray, flags: np.ndarray
+) -> dict[str, np.ndarray]:
     """What the (checked) results of a random run exercised, per vector."""
     exp = (res >> np.uint32(23)) & np.uint32(0xFF)
     frac = res & np.uint32(0x7FFFFF)
@@ -324,8 +365,9 @@ def outcome_classes(op: str, a: np.ndarray, b: np.ndarray, res: np.ndarray,
     }
     if op in ("add", "sub"):
         # massive cancellation: the result at least 8 binades below the larger operand
-        out["cancellation >= 8 bits"] = (finite_in & (exp != 0) & (exp < 255)
-                                         & (exp.astype(np.int64) <= np.maximum(ea, eb) - 8))
+        out["cancellation >= 8 bits"] = (
+            finite_in & (exp != 0) & (exp < 255) & (exp.astype(np.int64) <= np.maximum(ea, eb) - 8)
+        )
     else:
         out["underflow"] = (flags & fp32.FLAG_UNDERFLOW) != 0
     return out
@@ -352,8 +394,12 @@ async def directed(dut) -> None:
         for x, y, r in zip(a[sel].tolist(), b[sel].tolist(), ref.tolist(), strict=True):
             c = fp32.rounding_class(op, x, y, r)
             classes[c] = classes.get(c, 0) + 1
-        tb.log.info("%s: %d directed vectors, rounding classes %s", op, len(sel),
-                    dict(sorted(classes.items())))
+        tb.log.info(
+            "%s: %d directed vectors, rounding classes %s",
+            op,
+            len(sel),
+            dict(sorted(classes.items())),
+        )
         missing = REQUIRED_CLASSES[op] - set(classes)
         assert not missing, f"{op}: directed set lacks {sorted(missing)}"
     tb.log.info("%d directed vectors checked", checked)
@@ -394,10 +440,10 @@ class StreamChecker:
 
     def __init__(self, tb: TB, idle_gen, offer_when_busy: bool, rng: random.Random) -> None:
         self.tb, self.idle, self.offer_when_busy, self.rng = tb, idle_gen, offer_when_busy, rng
-        self.pending: deque[tuple[float, int, int, int]] = deque()   # (edge ns, i, a, b)
+        self.pending: deque[tuple[float, int, int, int]] = deque()  # (edge ns, i, a, b)
         self.results: list[tuple[int, int, int]] = []
-        self.values: list[tuple[int, int]] = []          # (result, flags)
-        self.times: list[tuple[float, float]] = []       # (issue edge, capture edge) ns
+        self.values: list[tuple[int, int]] = []  # (result, flags)
+        self.times: list[tuple[float, float]] = []  # (issue edge, capture edge) ns
         self.errors = 0
         self.extra = 0
         self.checked = 0
@@ -448,16 +494,18 @@ class StreamChecker:
             if cycles != lat:
                 self.errors += 1
                 if self.errors <= MAX_SHOWN:
-                    self.tb.log.error("result of %08x,%08x after %d clocks, not %d", a, b,
-                                      cycles, lat)
+                    self.tb.log.error(
+                        "result of %08x,%08x after %d clocks, not %d", a, b, cycles, lat
+                    )
             self.results.append((op, a, b))
             self.values.append((int(d.out_result.value), int(d.out_flags.value)))
             self.times.append((t_issue, capture))
             self.checked += 1
 
 
-async def stream_run(tb: TB, vectors: list[tuple[int, int, int]], idle: str,
-                     rng: random.Random) -> StreamChecker:
+async def stream_run(
+    tb: TB, vectors: list[tuple[int, int, int]], idle: str, rng: random.Random
+) -> StreamChecker:
     chk = StreamChecker(tb, pauses[idle](rng.getrandbits(32)), tb.op == 2, rng)
     mon = cocotb.start_soon(chk.monitor())
     n = len(vectors)
@@ -490,8 +538,9 @@ def _check_stream(tb: TB, chk: StreamChecker, vectors: list[tuple[int, int, int]
     _check_values(tb, vectors, chk.values)
 
 
-def _check_values(tb: TB, vectors: list[tuple[int, int, int]],
-                  values: list[tuple[int, int]]) -> None:
+def _check_values(
+    tb: TB, vectors: list[tuple[int, int, int]], values: list[tuple[int, int]]
+) -> None:
     op_of = np.array([v[0] for v in vectors])
     a = np.array([v[1] for v in vectors], dtype=np.uint32)
     b = np.array([v[2] for v in vectors], dtype=np.uint32)
@@ -514,8 +563,9 @@ async def stream(dut, idle: str) -> None:
     _check_stream(tb, chk, vectors)
     if tb.op == 2:
         assert chk.offered_busy > 0, "no operation was offered while busy"
-    tb.log.info("stream (%s): %d results at latency %d, seed %d", idle, chk.checked,
-                tb.latency, seed)
+    tb.log.info(
+        "stream (%s): %d results at latency %d, seed %d", idle, chk.checked, tb.latency, seed
+    )
 
 
 @cocotb.test()
@@ -536,7 +586,7 @@ async def reset_midstream(dut) -> None:
         vectors = _stream_vectors(tb, rng, 3 + 2 * trial + tb.latency)
         issued: list[tuple[int, int, int]] = []
         issue_times: list[tuple[float, int]] = []
-        for op, a, b in vectors:                  # back to back, in_ready permitting
+        for op, a, b in vectors:  # back to back, in_ready permitting
             await FallingEdge(d.clk)
             while not int(d.in_ready.value):
                 d.ext_valid.value = 0
@@ -549,7 +599,7 @@ async def reset_midstream(dut) -> None:
             issue_times.append((get_sim_time(unit="ns"), op))
             issued.append((op, a, b))
         await FallingEdge(d.clk)
-        d.rst.value = 1                            # reset edge: also offer a decoy
+        d.rst.value = 1  # reset edge: also offer a decoy
         d.ext_valid.value = 1
         d.ext_a.value, d.ext_b.value = prng.getrandbits(32), prng.getrandbits(32)
         await RisingEdge(d.clk)
@@ -564,15 +614,20 @@ async def reset_midstream(dut) -> None:
         mon.cancel()
         # results sampled before the reset edge survive: issued at k <= R - C_LATENCY
         survive = sum(1 for t, *_ in issue_times if t <= t_reset - tb.latency * PERIOD_NS)
-        tb.log.info("trial %d: %d issued, %d came out, %d lost in the reset", trial,
-                    len(issued), chk.checked, len(issued) - chk.checked)
+        tb.log.info(
+            "trial %d: %d issued, %d came out, %d lost in the reset",
+            trial,
+            len(issued),
+            chk.checked,
+            len(issued) - chk.checked,
+        )
         assert chk.checked == out_at_reset
         assert chk.errors == 0 and chk.extra == 0
         assert chk.checked == survive, f"{chk.checked} results survived the reset, not {survive}"
         # (at C_LATENCY 1 only the operation offered in the reset clock is in flight)
         assert len(issued) > survive or tb.latency == 1, "no operation in flight at the reset"
-        assert chk.results == issued[:chk.checked]
-        _check_values(tb, issued[:chk.checked], chk.values)
+        assert chk.results == issued[: chk.checked]
+        _check_values(tb, issued[: chk.checked], chk.values)
         after = _stream_vectors(tb, rng, 50)
         chk2 = await stream_run(tb, after, "random30", prng)
         _check_stream(tb, chk2, after)
@@ -592,32 +647,63 @@ async def throughput(dut) -> None:
     first, last = chk.times[0][0], chk.times[-1][1]
     total = (last - first) / PERIOD_NS
     latency = (chk.times[0][1] - chk.times[0][0]) / PERIOD_NS
-    tb.log.info("%s latency %d: %d operations back to back, issued over %d clocks, "
-                "first issue to last result %d clocks", tb.core, latency, n, issue_cycles,
-                total)
+    tb.log.info(
+        "%s latency %d: %d operations back to back, issued over %d clocks, "
+        "first issue to last result %d clocks",
+        tb.core,
+        latency,
+        n,
+        issue_cycles,
+        total,
+    )
     assert latency == tb.latency
     assert issue_cycles == tb.rate * (n - 1) + 1, "not issued at the full rate"
     from ncu.studies import figures
+
     params = {"C_LATENCY": tb.latency}
     if tb.op == 2:
         params["C_RADIX_BITS"] = harness.param("C_RADIX_BITS")
     name = "_".join([tb.core] + [f"{k.removeprefix('C_').lower()}{v}" for k, v in params.items()])
     default = tb.latency == DEFAULT_LATENCY[tb.op] and params.get("C_RADIX_BITS", 2) == 2
-    figures.record(name, {"core": "fp32", "unit": tb.core, **params,
-                          "default": "yes" if default else "",
-                          "latency_cycles": latency, "ops": n,
-                          "cycles_per_op": (issue_cycles - 1) / (n - 1),
-                          "ops_per_cycle": (n - 1) / (issue_cycles - 1),
-                          "total_cycles": total})
+    figures.record(
+        name,
+        {
+            "core": "fp32",
+            "unit": tb.core,
+            **params,
+            "default": "yes" if default else "",
+            "latency_cycles": latency,
+            "ops": n,
+            "cycles_per_op": (issue_cycles - 1) / (n - 1),
+            "ops_per_cycle": (n - 1) / (issue_cycles - 1),
+            "total_cycles": total,
+        },
+    )
 
 
 # ============================================================================ pytest
 DEFAULT_LATENCY = {0: 5, 1: 4, 2: 16}
-CONFIGS = ([{"C_OP": 1, "C_LATENCY": lat} for lat in (4, 1, 2, 3, 5, 6, 7)]
-           + [{"C_OP": 0, "C_LATENCY": lat} for lat in (5, 1, 2, 3, 4, 6)]
-           + [{"C_OP": 2, "C_RADIX_BITS": k, "C_LATENCY": lat}
-              for k, lat in ((2, 16), (2, 15), (2, 17), (2, 18), (1, 29), (1, 28), (1, 30),
-                             (1, 31), (4, 10), (4, 9), (4, 11), (4, 12))])
+CONFIGS = (
+    [{"C_OP": 1, "C_LATENCY": lat} for lat in (4, 1, 2, 3, 5, 6, 7)]
+    + [{"C_OP": 0, "C_LATENCY": lat} for lat in (5, 1, 2, 3, 4, 6)]
+    + [
+        {"C_OP": 2, "C_RADIX_BITS": k, "C_LATENCY": lat}
+        for k, lat in (
+            (2, 16),
+            (2, 15),
+            (2, 17),
+            (2, 18),
+            (1, 29),
+            (1, 28),
+            (1, 30),
+            (1, 31),
+            (4, 10),
+            (4, 9),
+            (4, 11),
+            (4, 12),
+        )
+    ]
+)
 
 
 def _id(cfg: dict) -> str:
@@ -635,13 +721,16 @@ def _vectors(cfg: dict) -> int:
 
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_fp32(cfg: dict) -> None:
-    harness.run(core="fp", module="test_fp32", parameters=cfg,
-                testcase=["directed", "random_bulk", "stream", "reset_midstream"],
-                extra_env={"FP32_VECTORS": str(_vectors(cfg))})
+    harness.run(
+        core="fp",
+        module="test_fp32",
+        parameters=cfg,
+        testcase=["directed", "random_bulk", "stream", "reset_midstream"],
+        extra_env={"FP32_VECTORS": str(_vectors(cfg))},
+    )
 
 
 @pytest.mark.latency
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_fp32_throughput(cfg: dict) -> None:
-    harness.run(core="fp", module="test_fp32", parameters=cfg,
-                testcase="throughput")
+    harness.run(core="fp", module="test_fp32", parameters=cfg, testcase="throughput")

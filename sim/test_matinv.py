@@ -50,11 +50,11 @@ PERIOD_NS = 10
 FRAMES = int(os.environ.get("MATINV_FRAMES", "12"))
 # innovation covariances of the recorded drive replayed through the core (kalman_replay)
 KALMAN_FRAMES = int(os.environ.get("MATINV_KALMAN_FRAMES", "120"))
-FRAME_BOUND = 3000           # clocks one frame may take, unstalled, before a test fails
+FRAME_BOUND = 3000  # clocks one frame may take, unstalled, before a test fails
 R_EARTH = 6378137.0
 
-SCALED_ERR_MAX = {0: 1e-6, 1: 5e-5}   # innovation covariances, by C_PIVOT
-REL_ERR_MAX = 1e-3                     # general well-conditioned matrices
+SCALED_ERR_MAX = {0: 1e-6, 1: 5e-5}  # innovation covariances, by C_PIVOT
+REL_ERR_MAX = 1e-3  # general well-conditioned matrices
 
 ST_SINGULAR, ST_INVALID, ST_OVERFLOW = 1, 2, 4
 
@@ -70,8 +70,12 @@ def innovation_covariance(rng: np.random.Generator) -> np.ndarray:
     correlation matrix), so the diagonal spans ~14 orders of magnitude."""
     lat = rng.uniform(-1.2, 1.2)
     sd_pos = rng.uniform(0.5, 20.0, 3)
-    sd = np.r_[sd_pos[0] / R_EARTH, sd_pos[1] / (R_EARTH * np.cos(lat)), sd_pos[2],
-               rng.uniform(0.02, 1.0, 3)]
+    sd = np.r_[
+        sd_pos[0] / R_EARTH,
+        sd_pos[1] / (R_EARTH * np.cos(lat)),
+        sd_pos[2],
+        rng.uniform(0.02, 1.0, 3),
+    ]
     w = rng.standard_normal((6, 6))
     c = w @ w.T
     d = np.sqrt(np.diag(c))
@@ -111,12 +115,28 @@ def special_entries(rng: np.random.Generator) -> np.ndarray:
     """A general matrix with a few entries replaced by NaN (quiet / signalling, with
     payloads and either sign), +-Inf, subnormals, +-0 or huge values."""
     bits = general(rng, dominant=True).view(np.uint32).ravel().copy()
-    pool = [0x7FC00000, 0xFFC00001, 0x7F800001, 0x7FA5A5A5, 0x7F800000, 0xFF800000,
-            0x00000001, 0x807FFFFF, 0x00400000, 0x00000000, 0x80000000, 0x7F7FFFFF,
-            0xFF7FFFFF, 0x7E800000]
+    pool = [
+        0x7FC00000,
+        0xFFC00001,
+        0x7F800001,
+        0x7FA5A5A5,
+        0x7F800000,
+        0xFF800000,
+        0x00000001,
+        0x807FFFFF,
+        0x00400000,
+        0x00000000,
+        0x80000000,
+        0x7F7FFFFF,
+        0xFF7FFFFF,
+        0x7E800000,
+    ]
     for pos in rng.choice(36, size=rng.integers(1, 4), replace=False):
-        bits[pos] = pool[rng.integers(len(pool))] if rng.random() < 0.7 else \
-            (int(rng.integers(1, 1 << 23)) | (int(rng.integers(2)) << 31))   # subnormal
+        bits[pos] = (
+            pool[rng.integers(len(pool))]
+            if rng.random() < 0.7
+            else (int(rng.integers(1, 1 << 23)) | (int(rng.integers(2)) << 31))
+        )  # subnormal
     return f32(bits)
 
 
@@ -140,25 +160,34 @@ def directed_matrices() -> list[tuple[str, np.ndarray, int | None]]:
     where they depend on the mode)."""
     eye = np.eye(6, dtype=np.float32)
     diag = np.diag(np.float32(2.0) ** np.array([-60, -20, -1, 3, 40, 90])).astype(np.float32)
-    ints = np.array([[4, 1, 2, 0, 1, 3], [2, 5, 1, 1, 0, 2], [1, 2, 6, 2, 1, 0],
-                     [0, 1, 2, 7, 3, 1], [1, 0, 1, 3, 8, 2], [3, 2, 0, 1, 2, 9]], np.float32)
+    ints = np.array(
+        [
+            [4, 1, 2, 0, 1, 3],
+            [2, 5, 1, 1, 0, 2],
+            [1, 2, 6, 2, 1, 0],
+            [0, 1, 2, 7, 3, 1],
+            [1, 0, 1, 3, 8, 2],
+            [3, 2, 0, 1, 2, 9],
+        ],
+        np.float32,
+    )
     singular_row = ints.copy()
-    singular_row[5] = 0                      # a zero row: a zero pivot in either mode
+    singular_row[5] = 0  # a zero row: a zero pivot in either mode
     singular_col = ints.copy()
     singular_col[:, 2] = 0
     near = ints.copy()
-    near[5] = near[4] + np.float32(1e-6) * near[5]   # nearly dependent rows
+    near[5] = near[4] + np.float32(1e-6) * near[5]  # nearly dependent rows
     with_nan = ints.copy()
     with_nan[2, 3] = np.nan
     with_snan = f32(np.where(np.arange(36) == 7, 0x7F800001, ints.view(np.uint32).ravel()))
     with_inf = ints.copy()
     with_inf[1, 4] = np.inf
-    huge = eye.copy()                        # m[1][1] = 3e38 + 3e38: Inf from finite
+    huge = eye.copy()  # m[1][1] = 3e38 + 3e38: Inf from finite
     huge[0, 1], huge[1, 0], huge[1, 1] = 3e38, -1, 3e38
-    tiny_pivot = eye.copy()                  # 1 / min subnormal overflows, then 0 * Inf
+    tiny_pivot = eye.copy()  # 1 / min subnormal overflows, then 0 * Inf
     tiny_pivot[3, 3] = f32(np.full(36, 1))[0, 0]
-    subnormal = ints * np.float32(2.0 ** -128)   # subnormal and normal entries
-    signed_zeros = eye.copy()                # -0 entries and a negative last pivot:
+    subnormal = ints * np.float32(2.0**-128)  # subnormal and normal entries
+    signed_zeros = eye.copy()  # -0 entries and a negative last pivot:
     signed_zeros[[0, 2, 4, 1, 5], [1, 5, 3, 1, 5]] = [-0.0, -0.0, -0.0, -1.0, -1.0]
     # the last row of the inverse is (-0, ..., -0, -1): (+0 * -1) passed as (-0) + (-0)
     perm = np.zeros((6, 6), np.float32)
@@ -175,7 +204,7 @@ def directed_matrices() -> list[tuple[str, np.ndarray, int | None]]:
         ("snan", with_snan, None),
         ("inf", with_inf, None),
         ("huge", huge, None),
-        ("tiny_pivot", tiny_pivot, ST_OVERFLOW | ST_INVALID),   # also with pivoting
+        ("tiny_pivot", tiny_pivot, ST_OVERFLOW | ST_INVALID),  # also with pivoting
         ("subnormal", subnormal, 0),
         ("signed_zeros", signed_zeros, 0),
         ("permutation", perm, None),
@@ -197,8 +226,9 @@ def expected_words(a: np.ndarray, pivot: int, discards: int = 0) -> list[tuple[i
 def scaled_error(s: np.ndarray, x: np.ndarray) -> float:
     s64 = s.astype(np.float64)
     d = np.sqrt(np.diag(s64))
-    return float(np.max(np.abs(d[:, None] * (x.astype(np.float64) - np.linalg.inv(s64))
-                               * d[None, :])))
+    return float(
+        np.max(np.abs(d[:, None] * (x.astype(np.float64) - np.linalg.inv(s64)) * d[None, :]))
+    )
 
 
 def relative_error(a: np.ndarray, x: np.ndarray) -> float:
@@ -218,7 +248,7 @@ class TB(KernelBench):
         self.lanes = harness.param("C_LANES")
         assert len(dut.in_data) == 32 and len(dut.out_data) == 32
         self.sb = Scoreboard("matinv", self.log)
-        self.frames: list[tuple[str, np.ndarray]] = []    # complete frames sent, in order
+        self.frames: list[tuple[str, np.ndarray]] = []  # complete frames sent, in order
         self.sink.add_callback(lambda w: self.sb.check(w))
 
     async def reset(self, cycles: int = 2) -> None:
@@ -241,7 +271,7 @@ class TB(KernelBench):
         never-write-while-full flag and the link's input overflow flag."""
         await self.within(self.source.wait_idle(), int(FRAME_BOUND * max(frames, 1) * slack))
         await self.within(self.sb.wait_done(), int(FRAME_BOUND * max(frames, 1) * slack))
-        await ClockCycles(self.dut.clk, 40)        # anything extra would come now
+        await ClockCycles(self.dut.clk, 40)  # anything extra would come now
         self.sb.assert_done()
         assert int(self.dut.out_overflow.value) == 0, "the kernel wrote while FSL_M_Full"
         assert int(self.dut.in_overflow.value) == 0, "the bench wrote while full"
@@ -251,10 +281,9 @@ class TB(KernelBench):
         words = self.sink.received
         out = []
         for f in range(len(words) // 37):
-            chunk = words[37 * f: 37 * f + 37]
+            chunk = words[37 * f : 37 * f + 37]
             assert chunk[-1].control == 1 and all(w.control == 0 for w in chunk[:-1])
-            out.append((from_words([w.data for w in chunk[:-1]]).reshape(6, 6),
-                        chunk[-1].data))
+            out.append((from_words([w.data for w in chunk[:-1]]).reshape(6, 6), chunk[-1].data))
         return out
 
     def check_accuracy(self) -> dict[str, float]:
@@ -280,8 +309,9 @@ class TB(KernelBench):
 
 # ============================================================================ tests
 @cocotb.test()
-@cocotb.parametrize(traffic=[("none", "none"), ("random30", "every4"),
-                             ("bursty", "random70"), ("none", "bursty")])
+@cocotb.parametrize(
+    traffic=[("none", "none"), ("random30", "every4"), ("bursty", "random70"), ("none", "bursty")]
+)
 async def frames(dut, traffic: tuple[str, str]) -> None:
     """Random matrices of every kind, queued back to back, under input idle and output
     back-pressure: bit-exact with the model, accurate against float64."""
@@ -339,8 +369,9 @@ def kalman_innovations(max_frames: int) -> tuple[list[np.ndarray], list[np.ndarr
 
     ds = data.load(drive)
     outages = nav.outage_series(20.0, span=float(ds.gnss.t[-1] - ds.gnss.t[0]))
-    nav.run(ds, nav.NavConfig(precision="float32"), outages=outages, gnss_rate=1.0,
-            inverse=recording)
+    nav.run(
+        ds, nav.NavConfig(precision="float32"), outages=outages, gnss_rate=1.0, inverse=recording
+    )
     assert len(captured) > 100, f"only {len(captured)} 6x6 inversions captured"
     # the first inversion after a jump in the position variance: an outage just ended
     var = np.array([float(s[0, 0]) for _, s, _ in captured])
@@ -367,14 +398,15 @@ async def kalman_replay(dut) -> None:
     got = tb.received_frames()
     for k, ((x, status), want) in enumerate(zip(got, used, strict=True)):
         assert status == 0, f"frame {k}: status 0x{status:x}"
-        assert np.array_equal(x.view(np.uint32), want.view(np.uint32)), \
+        assert np.array_equal(x.view(np.uint32), want.view(np.uint32)), (
             f"frame {k}: the core's inverse differs from the one the filter used"
+        )
     # Accuracy: these matrices (metres, m/s, strongly correlated position and velocity)
     # are worse conditioned than the synthetic ones, so the fixed 1e-6 threshold does not
     # apply; the forward-error bound of Gauss-Jordan elimination does (Higham, Accuracy
     # and Stability, ch. 14): on the equilibrated C = D⁻¹ S D⁻¹ (unit diagonal), whose
     # inverse is what scaled_error measures, error <= c_n·u·κ₂(C), taken with c_n = 2n².
-    u, n = 2.0 ** -24, 6
+    u, n = 2.0**-24, 6
     ratios = []
     for k, (a, (x, _)) in enumerate(zip(mats, got, strict=True)):
         d = 1.0 / np.sqrt(np.diag(a.astype(np.float64)))
@@ -382,9 +414,13 @@ async def kalman_replay(dut) -> None:
         err, bound = scaled_error(a, x), 2 * n * n * u * kappa
         assert err <= bound, f"frame {k}: scaled error {err:.3g} > {bound:.3g} (κ {kappa:.3g})"
         ratios.append(err / (u * kappa))
-    tb.log.info("%d innovation covariances of the recorded drive replayed, identical to "
-                "the filter's inverses; worst scaled error / (u·κ) = %.2f (bound %d)",
-                len(mats), max(ratios), 2 * n * n)
+    tb.log.info(
+        "%d innovation covariances of the recorded drive replayed, identical to "
+        "the filter's inverses; worst scaled error / (u·κ) = %.2f (bound %d)",
+        len(mats),
+        max(ratios),
+        2 * n * n,
+    )
 
 
 @cocotb.test()
@@ -403,7 +439,7 @@ async def directed(dut) -> None:
             assert got[name][1] == status, f"{name}: status 0x{got[name][1]:x}"
     eye, diag = cases[0][1], cases[1][1]
     assert np.array_equal(got["identity"][0], eye)
-    assert np.array_equal(got["diagonal"][0], np.diag(1 / np.diag(diag)))   # exact
+    assert np.array_equal(got["diagonal"][0], np.diag(1 / np.diag(diag)))  # exact
     assert got["zero"][1] & ST_SINGULAR and got["zero"][1] & ST_INVALID
     assert got["singular_row"][1] & ST_SINGULAR
     assert got["singular_col"][1] & ST_SINGULAR
@@ -420,7 +456,7 @@ async def directed(dut) -> None:
         assert np.array_equal(x, np.linalg.inv(cases[-1][1]).astype(np.float32))
         assert relative_error(cases[2][1], got["integers"][0]) < 1e-6
     else:
-        assert got["permutation"][1] & ST_SINGULAR   # zero diagonal, no pivoting
+        assert got["permutation"][1] & ST_SINGULAR  # zero diagonal, no pivoting
 
 
 @cocotb.test()
@@ -454,7 +490,7 @@ async def truncated(dut) -> None:
     for cut in (3, 30):
         tb.source.send_nowait(frame_words(innovation_covariance(rng))[:cut])
     tb.send_frame("innovation", innovation_covariance(rng), discards=3)
-    tb.send_frame("innovation", innovation_covariance(rng), discards=0)   # count cleared
+    tb.send_frame("innovation", innovation_covariance(rng), discards=0)  # count cleared
     frames_sent += 2
     await tb.finish(frames_sent, slack=3.0)
     # 300 one-word frames: the count saturates
@@ -474,7 +510,7 @@ async def reset_midframe(dut, phase: str) -> None:
     tb = TB(dut)
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
     await tb.reset()
-    tb.sink.enabled = phase != "output"            # a full output link stalls the kernel
+    tb.sink.enabled = phase != "output"  # a full output link stalls the kernel
     a = innovation_covariance(rng)
     tb.source.send_nowait(frame_words(a))
     if phase == "input":
@@ -486,7 +522,7 @@ async def reset_midframe(dut, phase: str) -> None:
         assert tb.sink.count == 0
     else:
         await tb.within(tb.source.wait_idle(), FRAME_BOUND)
-        for _ in range(FRAME_BOUND):                 # until the output link is full
+        for _ in range(FRAME_BOUND):  # until the output link is full
             if int(dut.k_m_full.value):
                 break
             await RisingEdge(dut.clk)
@@ -521,9 +557,12 @@ async def _frame_cycles(tb: TB, a: np.ndarray) -> dict[str, int]:
     await tb.within(task, FRAME_BOUND)
     await tb.finish(1)
     assert len(reads) == 36
-    return {"cycles": writes[-1] - reads[0], "input_cycles": reads[-1] - reads[0] + 1,
-            "first_out_after_last_in": writes[0] - reads[-1],
-            "output_cycles": writes[-1] - writes[0] + 1}
+    return {
+        "cycles": writes[-1] - reads[0],
+        "input_cycles": reads[-1] - reads[0] + 1,
+        "first_out_after_last_in": writes[0] - reads[-1],
+        "output_cycles": writes[-1] - writes[0] + 1,
+    }
 
 
 @cocotb.test()
@@ -549,16 +588,39 @@ async def latency(dut) -> None:
     await tb.finish(n)
     status = [w.time_ns for w in tb.sink.received if w.control]
     period = (status[-1] - status[0]) / PERIOD_NS / (n - 1)
-    cfg = {k: harness.param(k) for k in ("C_PIVOT", "C_LANES", "C_MUL_LATENCY",
-                                          "C_ADD_LATENCY", "C_RECIP", "C_DIV_RADIX_BITS",
-                                          "C_DIV_LATENCY", "C_READ_REG", "C_OPERAND_REG")}
-    tb.log.info("%s: %d cycles (first word in -> status out), %.1f cycles per frame "
-                "back to back", cfg, one["cycles"], period)
+    cfg = {
+        k: harness.param(k)
+        for k in (
+            "C_PIVOT",
+            "C_LANES",
+            "C_MUL_LATENCY",
+            "C_ADD_LATENCY",
+            "C_RECIP",
+            "C_DIV_RADIX_BITS",
+            "C_DIV_LATENCY",
+            "C_READ_REG",
+            "C_OPERAND_REG",
+        )
+    }
+    tb.log.info(
+        "%s: %d cycles (first word in -> status out), %.1f cycles per frame back to back",
+        cfg,
+        one["cycles"],
+        period,
+    )
     from ncu.studies import figures
+
     name = "matinv6x6_" + "_".join(f"{k.removeprefix('C_').lower()}{v}" for k, v in cfg.items())
-    figures.record(name, {"core": "matinv6x6", **cfg, **one,
-                          "frame_period": round(period, 1),
-                          "speedup_vs_bram_microblaze": round(11021 / one["cycles"], 1)})
+    figures.record(
+        name,
+        {
+            "core": "matinv6x6",
+            **cfg,
+            **one,
+            "frame_period": round(period, 1),
+            "speedup_vs_bram_microblaze": round(11021 / one["cycles"], 1),
+        },
+    )
     if cfg["C_PIVOT"] == 0 and cfg["C_LANES"] >= 2:
         assert one["cycles"] <= 250, f"{one['cycles']} cycles: goal is at most 250"
 
@@ -571,16 +633,41 @@ def recip_directed() -> np.ndarray:
     """Special values; every exponent with boundary fractions; the subnormals around
     2^-128 and 2^-127 (overflow threshold, shift by 1 or 2); x near 2^126 .. 2^128
     (subnormal results, rounding into the normal range); significands next to 1 and 2."""
-    fr = np.array([0, 1, 2, 3, 0x155555, 0x1FFFFF, 0x200000, 0x200001, 0x2AAAAA, 0x3FFFFF,
-                   0x400000, 0x400001, 0x555555, 0x7FFFFE, 0x7FFFFF], dtype=np.uint32)
+    fr = np.array(
+        [
+            0,
+            1,
+            2,
+            3,
+            0x155555,
+            0x1FFFFF,
+            0x200000,
+            0x200001,
+            0x2AAAAA,
+            0x3FFFFF,
+            0x400000,
+            0x400001,
+            0x555555,
+            0x7FFFFE,
+            0x7FFFFF,
+        ],
+        dtype=np.uint32,
+    )
     e = np.arange(256, dtype=np.uint32)
     grid = ((e[:, None] << np.uint32(23)) | fr[None, :]).ravel()
-    edges = [np.arange(0x1FFF00, 0x200100), np.arange(0x3FFF00, 0x400100),
-             np.arange(0x7FFF00, 0x800000)]
-    near = [((np.uint32(x) << np.uint32(23)) | np.arange(0, 0x200, dtype=np.uint32))
-            for x in (252, 253, 254)]
-    near += [((np.uint32(x) << np.uint32(23)) | np.arange(0x7FFE00, 0x800000, dtype=np.uint32))
-             for x in (252, 253, 254)]
+    edges = [
+        np.arange(0x1FFF00, 0x200100),
+        np.arange(0x3FFF00, 0x400100),
+        np.arange(0x7FFF00, 0x800000),
+    ]
+    near = [
+        ((np.uint32(x) << np.uint32(23)) | np.arange(0, 0x200, dtype=np.uint32))
+        for x in (252, 253, 254)
+    ]
+    near += [
+        ((np.uint32(x) << np.uint32(23)) | np.arange(0x7FFE00, 0x800000, dtype=np.uint32))
+        for x in (252, 253, 254)
+    ]
     mags = np.concatenate([grid, *[a.astype(np.uint32) for a in edges], *near])
     v = np.concatenate([special_values(), mags, mags | np.uint32(0x80000000)])
     return v.astype(np.uint32)
@@ -590,8 +677,9 @@ def recip_random(rng: np.random.Generator, n: int) -> np.ndarray:
     """Uniform bit patterns, and random fractions at the exponents where the paths
     change (subnormal inputs and results, overflow)."""
     u = rng.integers(0, 1 << 32, n, dtype=np.uint64).astype(np.uint32)
-    e = rng.choice(np.array([0, 1, 2, 125, 126, 127, 128, 129, 251, 252, 253, 254],
-                            dtype=np.uint32), n)
+    e = rng.choice(
+        np.array([0, 1, 2, 125, 126, 127, 128, 129, 251, 252, 253, 254], dtype=np.uint32), n
+    )
     f = rng.integers(0, 1 << 23, n, dtype=np.uint64).astype(np.uint32)
     t = (u & np.uint32(0x80000000)) | (e << np.uint32(23)) | f
     return np.where(rng.random(n) < 0.5, u, t).astype(np.uint32)
@@ -601,9 +689,12 @@ class RecipTB(BulkBench):
     def __init__(self, dut) -> None:
         assert len(dut.ext_x) == 32 and len(dut.out_result) == 32 and len(dut.out_flags) == 5
         dut.ext_x.value = 0
-        super().__init__(dut, latency=harness.param("C_LATENCY"),
-                         rate=-(-27 // harness.param("C_RADIX_BITS")) + 1,   # clocks per op
-                         period_ns=PERIOD_NS)
+        super().__init__(
+            dut,
+            latency=harness.param("C_LATENCY"),
+            rate=-(-27 // harness.param("C_RADIX_BITS")) + 1,  # clocks per op
+            period_ns=PERIOD_NS,
+        )
 
 
 def check_reciprocals(log, x: np.ndarray, res: np.ndarray, flg: np.ndarray) -> None:
@@ -617,12 +708,21 @@ def check_reciprocals(log, x: np.ndarray, res: np.ndarray, flg: np.ndarray) -> N
     assert np.array_equal(ref, sf_res), "NumPy and SoftFloat disagree"
     bad = np.flatnonzero((res != ref) | (flg != sf_flg))
     for i in bad[:20]:
-        log.error("1/0x%08x: got 0x%08x %s, expected 0x%08x %s", x[i], res[i],
-                  fp32.flag_text(int(flg[i])), ref[i], fp32.flag_text(int(sf_flg[i])))
+        log.error(
+            "1/0x%08x: got 0x%08x %s, expected 0x%08x %s",
+            x[i],
+            res[i],
+            fp32.flag_text(int(flg[i])),
+            ref[i],
+            fp32.flag_text(int(sf_flg[i])),
+        )
     assert len(bad) == 0, f"{len(bad)} of {len(x)} reciprocals wrong"
-    classes = {"overflow": int(np.sum(flg & fp32.FLAG_OVERFLOW > 0)),
-               "underflow": int(np.sum(flg & fp32.FLAG_UNDERFLOW > 0)),
-               "exact": int(np.sum(flg == 0)), "inexact": int(np.sum(flg & 1 > 0))}
+    classes = {
+        "overflow": int(np.sum(flg & fp32.FLAG_OVERFLOW > 0)),
+        "underflow": int(np.sum(flg & fp32.FLAG_UNDERFLOW > 0)),
+        "exact": int(np.sum(flg == 0)),
+        "inexact": int(np.sum(flg & 1 > 0)),
+    }
     log.info("%d reciprocals checked: %s", len(x), classes)
     assert min(classes.values()) > 0, f"an outcome class was not exercised: {classes}"
 
@@ -650,8 +750,8 @@ async def recip_stream(dut) -> None:
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
     await tb.reset()
     ops = recip_random(rng, 40).tolist()
-    accepted: list[int] = []                     # accepting edges
-    results: list[tuple[int, int]] = []          # (sampling edge, result)
+    accepted: list[int] = []  # accepting edges
+    results: list[tuple[int, int]] = []  # (sampling edge, result)
 
     def edge() -> int:
         return int(get_sim_time(unit="ns") // PERIOD_NS)
@@ -668,8 +768,8 @@ async def recip_stream(dut) -> None:
         await FallingEdge(d.clk)
         d.ext_x.value = v
         d.ext_valid.value = 1
-        for _ in range(2 * tb.rate):             # offered until taken
-            if int(d.in_ready.value):            # mid-clock: taken at the next edge
+        for _ in range(2 * tb.rate):  # offered until taken
+            if int(d.in_ready.value):  # mid-clock: taken at the next edge
                 await RisingEdge(d.clk)
                 accepted.append(edge())
                 break
@@ -707,13 +807,31 @@ async def recip_stream(dut) -> None:
 CONFIGS = [{"C_PIVOT": p, "C_LANES": n} for p in (0, 1) for n in (1, 2, 3, 6)]
 # other arithmetic: the shortest and longest fp pipelines, and the general fp32_div
 LATENCY_VARIANTS = [
-    {"C_PIVOT": 0, "C_LANES": 2, "C_MEM_STYLE": 2},          # the matrix in LUT RAM
-    {"C_PIVOT": 0, "C_LANES": 6, "C_MUL_LATENCY": 1, "C_ADD_LATENCY": 1,
-     "C_DIV_RADIX_BITS": 4, "C_DIV_LATENCY": 9},
-    {"C_PIVOT": 1, "C_LANES": 1, "C_MUL_LATENCY": 1, "C_ADD_LATENCY": 1,
-     "C_DIV_RADIX_BITS": 4, "C_DIV_LATENCY": 9},
-    {"C_PIVOT": 1, "C_LANES": 2, "C_MUL_LATENCY": 5, "C_ADD_LATENCY": 6,
-     "C_DIV_RADIX_BITS": 1, "C_DIV_LATENCY": 29},
+    {"C_PIVOT": 0, "C_LANES": 2, "C_MEM_STYLE": 2},  # the matrix in LUT RAM
+    {
+        "C_PIVOT": 0,
+        "C_LANES": 6,
+        "C_MUL_LATENCY": 1,
+        "C_ADD_LATENCY": 1,
+        "C_DIV_RADIX_BITS": 4,
+        "C_DIV_LATENCY": 9,
+    },
+    {
+        "C_PIVOT": 1,
+        "C_LANES": 1,
+        "C_MUL_LATENCY": 1,
+        "C_ADD_LATENCY": 1,
+        "C_DIV_RADIX_BITS": 4,
+        "C_DIV_LATENCY": 9,
+    },
+    {
+        "C_PIVOT": 1,
+        "C_LANES": 2,
+        "C_MUL_LATENCY": 5,
+        "C_ADD_LATENCY": 6,
+        "C_DIV_RADIX_BITS": 1,
+        "C_DIV_LATENCY": 29,
+    },
     {"C_PIVOT": 0, "C_LANES": 1, "C_RECIP": 0},
     {"C_PIVOT": 1, "C_LANES": 3, "C_RECIP": 0, "C_DIV_RADIX_BITS": 4, "C_DIV_LATENCY": 10},
     # without the read and operand registers (the unpipelined schedule)
@@ -723,8 +841,9 @@ LATENCY_VARIANTS = [
 
 
 def _id(cfg: dict) -> str:
-    return "-".join(f"{k.removeprefix('C_').lower().replace('_latency', '')}{v}"
-                    for k, v in cfg.items())
+    return "-".join(
+        f"{k.removeprefix('C_').lower().replace('_latency', '')}{v}" for k, v in cfg.items()
+    )
 
 
 def _run(cfg: dict, tests: list[str]) -> Path:
@@ -732,8 +851,9 @@ def _run(cfg: dict, tests: list[str]) -> Path:
 
 
 def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:
-    return harness.run(core=core, target=target, module="test_matinv",
-                       parameters=params, testcase=tests)
+    return harness.run(
+        core=core, target=target, module="test_matinv", parameters=params, testcase=tests
+    )
 
 
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
@@ -751,18 +871,24 @@ def test_matinv_fp_latencies(cfg: dict) -> None:
     _run(cfg, ["frames", "directed"])
 
 
-@pytest.mark.parametrize("radix,extra", [(1, 2), (2, 2), (4, 2), (1, 3), (2, 3), (4, 3)],
-                         ids=lambda v: str(v))
+@pytest.mark.parametrize(
+    "radix,extra", [(1, 2), (2, 2), (4, 2), (1, 3), (2, 3), (4, 3)], ids=lambda v: str(v)
+)
 def test_matinv_recip(radix: int, extra: int) -> None:
     """fp32_recip at C_LATENCY = iterations + 2 and + 3 (a register inside its rounding)."""
     latency = -(-27 // radix) + extra
-    _run_tb("fp", "sim_recip",
-            {"C_RADIX_BITS": radix, "C_LATENCY": latency}, ["recip_vectors", "recip_stream"])
+    _run_tb(
+        "fp",
+        "sim_recip",
+        {"C_RADIX_BITS": radix, "C_LATENCY": latency},
+        ["recip_vectors", "recip_stream"],
+    )
 
 
 @pytest.mark.latency
-@pytest.mark.parametrize("cfg", [c for _, c, _ in STUDY_CONFIGS],
-                         ids=[_id(c) for _, c, _ in STUDY_CONFIGS])
+@pytest.mark.parametrize(
+    "cfg", [c for _, c, _ in STUDY_CONFIGS], ids=[_id(c) for _, c, _ in STUDY_CONFIGS]
+)
 def test_matinv_latency(cfg: dict) -> None:
     """Every configuration of the study (sw/ncu/studies/cores/matinv.py)."""
     _run(cfg, ["latency"])

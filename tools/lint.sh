@@ -4,4 +4,4 @@
 # format --check, mypy sw/ncu). Any message is a failure. See tools/lint.py.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exec python tools/lint.py --hdl-only "$@"   # INTEGRATION: Python gates switched on at the end
+exec python tools/lint.py "$@"

@@ -30,16 +30,42 @@ from ncu.paths import build_dir
 
 FAMILIES = {"xc3s": "Spartan-3", "xc2vp": "Virtex-II Pro"}
 
-LUT_WEIGHT = {"LUT1": 1, "LUT2": 1, "LUT3": 1, "LUT4": 1, "INV": 1,
-              "RAM16X1D": 2, "RAM16X1S": 1, "RAM32X1S": 2, "RAM64X1S": 4,
-              "RAM32X1D": 4, "SRL16": 1, "SRL16E": 1}
+LUT_WEIGHT = {
+    "LUT1": 1,
+    "LUT2": 1,
+    "LUT3": 1,
+    "LUT4": 1,
+    "INV": 1,
+    "RAM16X1D": 2,
+    "RAM16X1S": 1,
+    "RAM32X1S": 2,
+    "RAM64X1S": 4,
+    "RAM32X1D": 4,
+    "SRL16": 1,
+    "SRL16E": 1,
+}
 # cells whose outputs depend combinationally on these input pins only (others: all)
-COMB_PINS = {"RAM16X1D": {"A0", "A1", "A2", "A3", "DPRA0", "DPRA1", "DPRA2", "DPRA3"},
-             "RAM16X1S": {"A0", "A1", "A2", "A3"}, "RAM32X1S": {"A0", "A1", "A2", "A3", "A4"},
-             "RAM64X1S": {"A0", "A1", "A2", "A3", "A4", "A5"},
-             "SRL16": {"A0", "A1", "A2", "A3"}, "SRL16E": {"A0", "A1", "A2", "A3"}}
-ZERO_LEVEL = {"MUXCY", "MUXCY_L", "XORCY", "MUXF5", "MUXF6", "MUXF7", "MUXF8", "MULT_AND",
-              "GND", "VCC", "BUF"}
+COMB_PINS = {
+    "RAM16X1D": {"A0", "A1", "A2", "A3", "DPRA0", "DPRA1", "DPRA2", "DPRA3"},
+    "RAM16X1S": {"A0", "A1", "A2", "A3"},
+    "RAM32X1S": {"A0", "A1", "A2", "A3", "A4"},
+    "RAM64X1S": {"A0", "A1", "A2", "A3", "A4", "A5"},
+    "SRL16": {"A0", "A1", "A2", "A3"},
+    "SRL16E": {"A0", "A1", "A2", "A3"},
+}
+ZERO_LEVEL = {
+    "MUXCY",
+    "MUXCY_L",
+    "XORCY",
+    "MUXF5",
+    "MUXF6",
+    "MUXF7",
+    "MUXF8",
+    "MULT_AND",
+    "GND",
+    "VCC",
+    "BUF",
+}
 COMB_MULT = {"MULT18X18"}
 
 
@@ -66,8 +92,12 @@ class AreaConfig:
 
 
 def _is_sequential(cell_type: str) -> bool:
-    return (cell_type.startswith("FD") or cell_type.startswith("RAMB16")
-            or cell_type == "MULT18X18S" or cell_type in ("BUFG", "IBUF", "OBUF"))
+    return (
+        cell_type.startswith("FD")
+        or cell_type.startswith("RAMB16")
+        or cell_type == "MULT18X18S"
+        or cell_type in ("BUFG", "IBUF", "OBUF")
+    )
 
 
 def count_cells(stat: dict[str, int]) -> dict[str, int]:
@@ -77,8 +107,11 @@ def count_cells(stat: dict[str, int]) -> dict[str, int]:
         "ffs": sum(n for t, n in stat.items() if t.startswith("FD")),
         "mult18": sum(n for t, n in stat.items() if t.startswith("MULT18X18")),
         "bram": sum(n for t, n in stat.items() if t.startswith("RAMB16")),
-        "lutram_luts": sum(n * LUT_WEIGHT[t] for t, n in stat.items()
-                           if t.startswith(("RAM16", "RAM32", "RAM64", "SRL"))),
+        "lutram_luts": sum(
+            n * LUT_WEIGHT[t]
+            for t, n in stat.items()
+            if t.startswith(("RAM16", "RAM32", "RAM64", "SRL"))
+        ),
     }
 
 
@@ -115,7 +148,7 @@ def logic_levels(module: dict) -> tuple[int, int]:
     memo: dict[str, tuple[int, int]] = {}
     order: list[str] = []
     state: dict[str, int] = {}
-    for root in cells:                       # iterative DFS (netlists are large)
+    for root in cells:  # iterative DFS (netlists are large)
         if root in state or _is_sequential(cells[root]["type"]):
             continue
         stack = [(root, iter(fanin.get(root, ())))]
@@ -169,21 +202,32 @@ def synthesize(cfg: AreaConfig, family: str = "xc3s", *, use_cache: bool = True)
         # would be elaborated and could fail the core's parameter checks
         sets = " ".join(f"-set {k} {v}" for k, v in cfg.parameters.items())
         chparam = f"chparam {sets} {cfg.top}; " if sets else ""
-        script = (f"read_verilog -defer {srcs}; {chparam}"
-                  f"{SYNTH.format(family=family, top=cfg.top)}; "
-                  f"tee -q -o {stat_file} stat -json; write_json {netlist}")
+        script = (
+            f"read_verilog -defer {srcs}; {chparam}"
+            f"{SYNTH.format(family=family, top=cfg.top)}; "
+            f"tee -q -o {stat_file} stat -json; write_json {netlist}"
+        )
         proc = subprocess.run(["yosys", "-q", "-p", script], capture_output=True, text=True)
         if proc.returncode != 0:
-            raise RuntimeError(f"yosys failed for {cfg.name}:\n{proc.stdout[-3000:]}"
-                               f"{proc.stderr[-3000:]}")
+            raise RuntimeError(
+                f"yosys failed for {cfg.name}:\n{proc.stdout[-3000:]}{proc.stderr[-3000:]}"
+            )
         stat = json.loads(stat_file.read_text())
         module = json.loads(netlist.read_text())["modules"][cfg.top]
     cell_counts = stat["modules"][f"\\{cfg.top}"]["num_cells_by_type"]
     levels, mult_levels = logic_levels(module)
-    result = {"name": cfg.name, "top": cfg.top, "parameters": cfg.parameters,
-              "family": family, "fingerprint": fp, "cells": cell_counts,
-              **count_cells(cell_counts), "lut_levels": levels, "mult_levels": mult_levels,
-              "note": cfg.note}
+    result = {
+        "name": cfg.name,
+        "top": cfg.top,
+        "parameters": cfg.parameters,
+        "family": family,
+        "fingerprint": fp,
+        "cells": cell_counts,
+        **count_cells(cell_counts),
+        "lut_levels": levels,
+        "mult_levels": mult_levels,
+        "note": cfg.note,
+    }
     cache.parent.mkdir(parents=True, exist_ok=True)
     cache.write_text(json.dumps(result, indent=1, sort_keys=True))
     return result

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import argparse
+
 from ncu.studies import cores, figures
 from ncu.studies.tables import table
 
@@ -19,13 +21,16 @@ def sections(markdown: bool = False) -> list[str]:
         if not rows:
             out.append(f"{head}\n(no figures yet: run `make latency`)")
             continue
-        body = table([h for h, _ in spec["columns"]],
-                     [[f.get(key) for _, key in spec["columns"]] for f in rows], markdown)
+        body = table(
+            [h for h, _ in spec["columns"]],
+            [[f.get(key) for _, key in spec["columns"]] for f in rows],
+            markdown,
+        )
         ref = spec.get("reference")
         out.append(f"{head}\n\n{body}" + (f"\n\nReference: {ref}" if ref else ""))
     return out
 
 
-def main(args) -> int:
+def main(args: argparse.Namespace) -> int:
     print("\n\n".join(sections()))
     return 0

@@ -3,42 +3,57 @@
 
 from __future__ import annotations
 
+import argparse
 import datetime
 
 from ncu.paths import build_dir
 from ncu.studies import area, budget, latency, timing
 from ncu.studies.tables import table
 
-AREA_COLUMNS = [("configuration", "name"), ("family", "family"), ("LUTs", "luts"),
-                ("of which LUT RAM", "lutram_luts"), ("FFs", "ffs"), ("MULT18X18", "mult18"),
-                ("RAMB16", "bram"), ("LUT levels", "lut_levels")]
+AREA_COLUMNS = [
+    ("configuration", "name"),
+    ("family", "family"),
+    ("LUTs", "luts"),
+    ("of which LUT RAM", "lutram_luts"),
+    ("FFs", "ffs"),
+    ("MULT18X18", "mult18"),
+    ("RAMB16", "bram"),
+    ("LUT levels", "lut_levels"),
+]
 
 
 def area_rows(results: list[dict]) -> list[list]:
     return [[r.get(k) for _, k in AREA_COLUMNS] for r in results]
 
 
-def main(args) -> int:
+def main(args: argparse.Namespace) -> int:
     results = [area.synthesize(cfg, fam) for cfg in area.all_configs() for fam in args.family]
-    parts = ["# NCU study report",
-             f"Generated {datetime.date.today().isoformat()} by `make report`: cycle counts "
-             "are exact simulation counts; area is Yosys 0.23 `synth_xilinx -flatten` (no "
-             "place and route), counted as in ncu/studies/area.py.",
-             "# Latency", *latency.sections(markdown=True),
-             "# Area", table([h for h, _ in AREA_COLUMNS], area_rows(results), markdown=True),
-             "# Per-epoch budget (ncu_top, hardware in the loop)", *budget.sections()]
+    parts = [
+        "# NCU study report",
+        f"Generated {datetime.date.today().isoformat()} by `make report`: cycle counts "
+        "are exact simulation counts; area is Yosys 0.23 `synth_xilinx -flatten` (no "
+        "place and route), counted as in ncu/studies/area.py.",
+        "# Latency",
+        *latency.sections(markdown=True),
+        "# Area",
+        table([h for h, _ in AREA_COLUMNS], area_rows(results), markdown=True),
+        "# Per-epoch budget (ncu_top, hardware in the loop)",
+        *budget.sections(),
+    ]
     timed = timing.all_results()
     if timed:
-        parts += ["# Timing",
-                  f"Post-route, {timing.DEVICE_NAME}, out of context: "
-                  f"{', '.join(f'{k} {v}' for k, v in timing.tool_versions().items())}; "
-                  f"`synth_ecp5`, then nextpnr-ecp5 at a {timing.TARGET_MHZ:g} MHz target, "
-                  f"seeds {', '.join(map(str, timing.SEEDS))} (`make timing`). Fmax is "
-                  "the median of the seeds (best beside it); latency ns = cycles / median "
-                  "Fmax; LUT4 and CCU2C (2-bit carry cells) count the netlist, slice LUTs "
-                  "are nextpnr's TRELLIS_COMB (LUTs + carry halves + LUT-RAM logic); the "
-                  "critical path is the median seed's.",
-                  *timing.sections(timed, markdown=True)]
+        parts += [
+            "# Timing",
+            f"Post-route, {timing.DEVICE_NAME}, out of context: "
+            f"{', '.join(f'{k} {v}' for k, v in timing.tool_versions().items())}; "
+            f"`synth_ecp5`, then nextpnr-ecp5 at a {timing.TARGET_MHZ:g} MHz target, "
+            f"seeds {', '.join(map(str, timing.SEEDS))} (`make timing`). Fmax is "
+            "the median of the seeds (best beside it); latency ns = cycles / median "
+            "Fmax; LUT4 and CCU2C (2-bit carry cells) count the netlist, slice LUTs "
+            "are nextpnr's TRELLIS_COMB (LUTs + carry halves + LUT-RAM logic); the "
+            "critical path is the median seed's.",
+            *timing.sections(timed, markdown=True),
+        ]
     out = build_dir() / "report.md"
     out.parent.mkdir(parents=True, exist_ok=True)
     out.write_text("\n\n".join(parts) + "\n")

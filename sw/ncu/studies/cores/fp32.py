@@ -3,8 +3,20 @@
 from ncu.studies.area import AreaConfig
 
 #: (radix bits, C_LATENCY) of the divider configurations
-DIV_CONFIGS = ((1, 28), (1, 29), (1, 30), (1, 31), (2, 15), (2, 16), (2, 17), (2, 18),
-               (4, 9), (4, 10), (4, 11), (4, 12))
+DIV_CONFIGS = (
+    (1, 28),
+    (1, 29),
+    (1, 30),
+    (1, 31),
+    (2, 15),
+    (2, 16),
+    (2, 17),
+    (2, 18),
+    (4, 9),
+    (4, 10),
+    (4, 11),
+    (4, 12),
+)
 #: (radix bits, C_LATENCY) of the reciprocal configurations (matinv6x6's divider)
 RECIP_CONFIGS = ((1, 29), (1, 30), (2, 16), (2, 17), (4, 9), (4, 10))
 
@@ -70,5 +82,9 @@ LATENCY = {
 }
 
 #: `ncu timing`: the cycles beside Fmax are the latency each bench measured
-TIMING = {"title": "binary32 cores (hdl/fp)", "cycles": "latency_cycles", "unit_is_top": True,
-          "what": "latency in clocks, issue to result (sim/test_fp32.py throughput)"}
+TIMING = {
+    "title": "binary32 cores (hdl/fp)",
+    "cycles": "latency_cycles",
+    "unit_is_top": True,
+    "what": "latency in clocks, issue to result (sim/test_fp32.py throughput)",
+}

@@ -20,13 +20,15 @@ from ncu.navrecord import NAV_RECORD_BYTES, NAV_RECORD_FORMAT  # noqa: F401 (re-
 from ncu.studies.area import AreaConfig
 
 #: an ASCII record of the same fields, at the resolution of the binary one
-ASCII_RECORD = ("$NCUNAV,345600.000,0.7853981634,-1.2915436465,12345.678,"
-                "-12.345,23.456,-0.123,0.01234,-0.02345,3.14159,00FF*5A\r\n")
+ASCII_RECORD = (
+    "$NCUNAV,345600.000,0.7853981634,-1.2915436465,12345.678,"
+    "-12.345,23.456,-0.123,0.01234,-0.02345,3.14159,00FF*5A\r\n"
+)
 ASCII_RECORD_BYTES = len(ASCII_RECORD)
 
-NAV_RATE_HZ = 75.0          # thesis: IMU and navigation output at 75 Hz
-BAUD = 115200               # thesis table 3.1: 115200 baud, 8N1, no flow control
-FRAME_BITS = 10             # 8N1: start + 8 data + stop
+NAV_RATE_HZ = 75.0  # thesis: IMU and navigation output at 75 Hz
+BAUD = 115200  # thesis table 3.1: 115200 baud, 8N1, no flow control
+FRAME_BITS = 10  # 8N1: start + 8 data + stop
 UART_LITE_FIFO = 16
 
 
@@ -39,22 +41,29 @@ def line_bytes_per_s(baud: float = BAUD, frame_bits: int = FRAME_BITS) -> float:
 LINE_FRAMES_PER_EPOCH = line_bytes_per_s() / NAV_RATE_HZ
 
 
-def fifo_depth_for(record_bytes: int, rate_hz: float = NAV_RATE_HZ, baud: float = BAUD,
-                   frame_bits: int = FRAME_BITS) -> int:
+def fifo_depth_for(
+    record_bytes: int,
+    rate_hz: float = NAV_RATE_HZ,
+    baud: float = BAUD,
+    frame_bits: int = FRAME_BITS,
+) -> int:
     """Smallest power-of-two TX FIFO depth (>= 16) into which a record of
     `record_bytes`, written at once every 1/rate_hz, always fits: the bytes of the
     previous record still waiting when the next is written, plus the new record."""
     per_epoch = line_bytes_per_s(baud, frame_bits) / rate_hz
     if record_bytes > per_epoch:
-        raise ValueError(f"{record_bytes} bytes per epoch exceed the line's "
-                         f"{per_epoch:.1f}: no FIFO depth avoids stalls")
-    backlog = 0      # the previous record left within the epoch (record <= per_epoch)
+        raise ValueError(
+            f"{record_bytes} bytes per epoch exceed the line's "
+            f"{per_epoch:.1f}: no FIFO depth avoids stalls"
+        )
+    backlog = 0  # the previous record left within the epoch (record <= per_epoch)
     need = backlog + record_bytes
     return max(UART_LITE_FIFO, 1 << math.ceil(math.log2(need)))
 
 
-def stall_per_epoch_s(record_bytes: int, fifo_depth: int, baud: float = BAUD,
-                      frame_bits: int = FRAME_BITS) -> float:
+def stall_per_epoch_s(
+    record_bytes: int, fifo_depth: int, baud: float = BAUD, frame_bits: int = FRAME_BITS
+) -> float:
     """Time the processor busy-waits per epoch writing a record into an empty FIFO of
     `fifo_depth` (the transmitter takes the first byte at once): the bytes beyond
     depth + 1 wait one frame time each."""
@@ -63,20 +72,28 @@ def stall_per_epoch_s(record_bytes: int, fifo_depth: int, baud: float = BAUD,
 
 
 AREA = [
-    AreaConfig(f"opb_uart_buffered fifo {d}", "opb_uart_buffered",
-               {"C_TX_FIFO_DEPTH": d, "C_RX_FIFO_DEPTH": d},
-               note="50 MHz, 115200 8N1; UART Lite v1.00b: 51 slices (thesis table 4.3)")
+    AreaConfig(
+        f"opb_uart_buffered fifo {d}",
+        "opb_uart_buffered",
+        {"C_TX_FIFO_DEPTH": d, "C_RX_FIFO_DEPTH": d},
+        note="50 MHz, 115200 8N1; UART Lite v1.00b: 51 slices (thesis table 4.3)",
+    )
     for d in (16, 256, 4096)
 ]
 
 LATENCY = {
     "title": "OPB UART (opb_uart_buffered), exact cycle counts from simulation",
     "match": {"core": "opb_uart_buffered"},
-    "columns": [("figure", "figure"), ("config", "config"), ("value", "value"),
-                ("unit", "unit"), ("UART Lite", "uart_lite")],
+    "columns": [
+        ("figure", "figure"),
+        ("config", "config"),
+        ("value", "value"),
+        ("unit", "unit"),
+        ("UART Lite", "uart_lite"),
+    ],
     "reference": "UART Lite (opb_uartlite v1.00b): ack 3 cycles after select, 16-byte "
-                 "FIFOs, 27-clock 16x divider at 50 MHz / 115200 (+0.47%); line limit at "
-                 "115200 8N1: 11,520 bytes/s",
+    "FIFOs, 27-clock 16x divider at 50 MHz / 115200 (+0.47%); line limit at "
+    "115200 8N1: 11,520 bytes/s",
 }
 
 #: `ncu timing`: no single cycle count per configuration (see the latency section)
