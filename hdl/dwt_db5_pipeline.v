@@ -164,12 +164,13 @@ module dwt_db5_pipeline #(
     wire            ana_start, syn_start, dump_start, med_start, thr_issue;
     wire [2:0]      start_lvl, lvl, levels;
     wire [1:0]      mode;
-    wire            st_push, st_trunc;
+    wire            st_push;
     wire [31:0]     st_word;
     // reader and RAM
     wire [RA-1:0]   rd_addr;
-    wire [W-1:0]    rd_word;
-    wire            w_queue, w_thr, w_dump, w_med, rd_idle, dump_done;
+    wire [W-1:0]    rd_data;
+    reg  [W-1:0]    rd_word_q;
+    wire            q_inflight, w_queue, w_thr, w_dump, w_med, rd_idle;
     // threshold unit
     wire            med_busy, med_rd_req;
     wire [MW-1:0]   med_rd_idx;
@@ -183,9 +184,9 @@ module dwt_db5_pipeline #(
     wire [C_MACS*HW-1:0] op_coef;
     wire [AW-1:0]   op_bias;
     wire [TW-1:0]   op_tag;
-    wire            mac_valid, mac_next_valid, mac_busy;
-    wire [AW-1:0]   mac_acc, mac_next_acc;
-    wire [TW-1:0]   mac_tag, mac_next_tag;
+    wire            mac_valid, mac_busy;
+    wire [AW-1:0]   mac_acc;
+    wire [TW-1:0]   mac_tag;
     wire            y_sat;
 
     // a finished dot product: kind, RAM address, median index (dwt_feed's tag)
@@ -195,7 +196,7 @@ module dwt_db5_pipeline #(
     // a filter output on F fraction bits: (acc + 2^16) >>> 17 (the bias is in acc)
     wire [W-1:0]    res_word = mac_acc[HF +: W];
     wire            res_ram  = mac_valid && (res_kind == K_RAM || res_kind == K_RAMMED);
-    wire            next_out = mac_next_valid && (mac_next_tag[TAG_KIND +: 2] == K_OUT);
+    wire            res_out  = mac_valid && (res_kind == K_OUT);
 
     wire            pass_done = rd_idle && feed_idle && !mac_busy;
 
@@ -206,9 +207,9 @@ module dwt_db5_pipeline #(
         .C_MEM_STYLE(C_MEM_STYLE)
     ) u_out (
         .clk(FSL_Clk), .rst(FSL_Rst), .adv(adv),
-        .st_push(st_push), .st_trunc(st_trunc), .st_word(st_word),
-        .y_valid(next_out), .y_acc(mac_next_acc), .y_sat(y_sat),
-        .d_valid(w_dump), .d_word(rd_word),
+        .st_push(st_push), .st_word(st_word),
+        .y_valid(res_out), .y_acc(mac_acc), .y_sat(y_sat),
+        .d_valid(w_dump), .d_word(rd_word_q),
         .m_write(FSL_M_Write), .m_data(FSL_M_Data), .m_control(FSL_M_Control),
         .m_full(FSL_M_Full)
     );
@@ -226,9 +227,9 @@ module dwt_db5_pipeline #(
         .ana_start(ana_start), .syn_start(syn_start), .dump_start(dump_start),
         .med_start(med_start), .thr_issue(thr_issue),
         .start_lvl(start_lvl), .lvl(lvl), .levels(levels), .mode(mode),
-        .pass_done(pass_done), .dump_done(dump_done), .med_busy(med_busy),
+        .pass_done(pass_done), .rd_idle(rd_idle), .med_busy(med_busy),
         .mac_busy(mac_busy), .out_sat(y_sat),
-        .st_push(st_push), .st_trunc(st_trunc), .st_word(st_word)
+        .st_push(st_push), .st_word(st_word)
     );
 
     dwt_reader #(
@@ -242,9 +243,9 @@ module dwt_db5_pipeline #(
         .ana_start(ana_start), .syn_start(syn_start), .dump_start(dump_start),
         .med_start(med_start), .start_lvl(start_lvl), .lvl(lvl), .levels(levels),
         .q_room(q_room), .med_rd_req(med_rd_req), .med_rd_idx(med_rd_idx),
-        .rd_addr(rd_addr),
+        .rd_addr(rd_addr), .q_inflight(q_inflight),
         .w_queue(w_queue), .w_thr(w_thr), .w_dump(w_dump), .w_med(w_med),
-        .idle(rd_idle), .dump_done(dump_done)
+        .idle(rd_idle)
     );
 
     // one write port: samples while a frame arrives, filter outputs afterwards
@@ -259,8 +260,15 @@ module dwt_db5_pipeline #(
         .wr_data(smp_we ? smp_word : res_word),
         .rd_en(adv),
         .rd_addr(rd_addr),
-        .rd_data(rd_word)
+        .rd_data(rd_data)
     );
+
+    // the block RAM's output register (in the fabric: Yosys does not use DP16KD's)
+    always @(posedge FSL_Clk) begin
+        if (adv) begin
+            rd_word_q <= rd_data;
+        end
+    end
 
     dwt_threshold #(
         .C_WINDOW(C_WINDOW),
@@ -278,7 +286,7 @@ module dwt_db5_pipeline #(
         .med_rd_req(med_rd_req), .med_rd_idx(med_rd_idx), .med_rd_valid(w_med),
         .thr_data(thr_data), .thr_coef(thr_coef), .thr_bias(thr_bias),
         .res_thr(mac_valid && res_kind == K_THR), .res_lvl(res_addr[2:0]), .res_acc(mac_acc),
-        .rd_word(rd_word), .rd_thr(w_thr), .q_word(q_word)
+        .rd_word(rd_word_q), .rd_thr(w_thr), .q_word(q_word)
     );
 
     dwt_feed #(
@@ -295,7 +303,7 @@ module dwt_db5_pipeline #(
         .ana_start(ana_start), .syn_start(syn_start), .start_lvl(start_lvl), .mode(mode),
         .thr_issue(thr_issue), .thr_lvl(lvl), .thr_data(thr_data), .thr_coef(thr_coef),
         .thr_bias(thr_bias),
-        .q_push(w_queue), .q_word(q_word), .q_room(q_room), .idle(feed_idle),
+        .q_inflight(q_inflight), .q_push(w_queue), .q_word(q_word), .q_room(q_room), .idle(feed_idle),
         .op_valid(op_valid), .op_first(op_first), .op_last(op_last), .op_data(op_data),
         .op_coef(op_coef), .op_bias(op_bias), .op_tag(op_tag)
     );
@@ -310,12 +318,8 @@ module dwt_db5_pipeline #(
         .in_valid(op_valid), .in_first(op_first), .in_last(op_last),
         .in_data(op_data), .in_coef(op_coef), .in_bias(op_bias), .in_tag(op_tag),
         .out_valid(mac_valid), .out_acc(mac_acc), .out_tag(mac_tag),
-        .next_valid(mac_next_valid), .next_acc(mac_next_acc), .next_tag(mac_next_tag),
         .busy(mac_busy)
     );
-
-    // the next result's address and index go to the RAM and the median a cycle later
-    wire unused_tag = ^mac_next_tag[TAG_KIND-1:0];
 
 endmodule
 

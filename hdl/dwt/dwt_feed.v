@@ -50,6 +50,7 @@ module dwt_feed #(
     input  wire [C_DATA_WIDTH+28:0]        thr_bias,
 
     // queue
+    input  wire                            q_inflight,   // a word on its way to q_push
     input  wire                            q_push,
     input  wire [C_DATA_WIDTH+10:0]        q_word,
     output wire                            q_room,
@@ -151,8 +152,10 @@ module dwt_feed #(
     reg  [W-1:0] q_mem [0:3];
     reg          pop2;
 
-    // words after this cycle: room for the word read now, when it arrives next cycle
+    // words after this cycle, and the one on its way: room for the word read now,
+    // which arrives two cycles later
     wire [3:0]   q_after = {1'b0, q_cnt_q} + {3'd0, q_push} - (pop2 ? 4'd2 : 4'd0);
+    wire [3:0]   q_held  = q_after + {3'd0, q_inflight};
 
     always @(posedge clk) begin
         if (adv && q_push) begin
@@ -176,7 +179,7 @@ module dwt_feed #(
     wire [W-1:0] q_head1 = q_mem[q_rp_q + 1'b1];
     wire         q_two   = (q_cnt_q >= 3'd2);
 
-    assign q_room = (q_after < 4'd4);
+    assign q_room = (q_held < 4'd4);
 
     // ---------------------------------------------------------------- sequencer
     // per pass: 5 double shifts fill the window, then per window 2 dot products of P

@@ -7,10 +7,8 @@
 //
 // Interface: the FSL slave side (s_read is already qualified with adv); the sample
 // write port; pass starts (one cycle each, with the level in start_lvl) and the frame's
-// level, level count and mode; the parts' idle flags; the status word, pushed into the
-// output FIFO one step ahead of the cycle it would leave (st_push in the cycle the
-// machine enters S_STATUS, see dwt_out), except a truncated frame's (st_trunc), which
-// is pushed in the cycle its cause arrives. Every register advances only when adv = 1.
+// level, level count and mode; the parts' idle flags; the status word for the output
+// FIFO. Every register advances only when adv = 1.
 
 `resetall
 `timescale 1ns / 1ps
@@ -54,14 +52,13 @@ module dwt_frame #(
 
     // the parts
     input  wire                   pass_done,    // reader, feed and MAC array idle
-    input  wire                   dump_done,    // the dump's words are all out of the RAM
+    input  wire                   rd_idle,      // the reader is idle (the dump is out)
     input  wire                   med_busy,
     input  wire                   mac_busy,
     input  wire                   out_sat,      // an output sample saturated
 
     // status word
     output reg                    st_push,
-    output reg                    st_trunc,
     output reg  [31:0]            st_word
 );
 
@@ -130,6 +127,7 @@ module dwt_frame #(
     reg             sat_q, sat_d;
     reg  [C_IW-1:0] cnt_q, cnt_d;
     reg             read_word;
+    reg             trunc;              // a truncated frame ends now
 
     wire thresholds = (mode_q == MODE_SOFT) || (mode_q == MODE_HARD);
 
@@ -149,7 +147,7 @@ module dwt_frame #(
         dump_start = 1'b0;
         med_start  = 1'b0;
         thr_issue  = 1'b0;
-        st_trunc   = 1'b0;
+        trunc      = 1'b0;
         case (state_q)
             S_IDLE: begin
                 if (s_exists) begin
@@ -169,7 +167,7 @@ module dwt_frame #(
                 if (s_exists) begin
                     if (s_control) begin
                         // truncated frame: report it, the control word is the next header
-                        st_trunc = 1'b1;
+                        trunc    = 1'b1;
                         state_d  = S_IDLE;
                     end else begin
                         read_word = 1'b1;
@@ -239,7 +237,7 @@ module dwt_frame #(
                 end
             end
             S_DUMP: begin
-                if (dump_done) begin
+                if (rd_idle) begin
                     state_d = S_STATUS;
                 end
             end
@@ -253,14 +251,13 @@ module dwt_frame #(
         if (out_sat) begin
             sat_d = 1'b1;
         end
-        // the status word: pushed as the machine enters S_STATUS (or at once for a
-        // truncated frame), with the values the frame ends with
-        st_push = st_trunc || (state_d == S_STATUS && state_q != S_STATUS);
+        // the status word: in S_STATUS, or at once for a truncated frame
+        st_push = trunc || (state_q == S_STATUS);
         st_word = 32'd0;
-        st_word[ST_TAG +: 8] = tag_d;
-        st_word[ST_SAT]      = sat_d;
-        st_word[ST_BAD]      = bad_d;
-        st_word[ST_TRUNC]    = st_trunc;
+        st_word[ST_TAG +: 8] = tag_q;
+        st_word[ST_SAT]      = sat_q;
+        st_word[ST_BAD]      = bad_q;
+        st_word[ST_TRUNC]    = trunc;
     end
 
     always @(posedge clk) begin

@@ -4,20 +4,17 @@
 // given with the first phase (the caller's rounding constant, so no adder follows).
 //
 // Pipeline (every register advances only when en = 1, so a stall freezes it whole):
-//   operands -> products -> adder tree ($clog2(C_MACS) levels of two-input adders, a
-//   register after each inner level) -> sum -> accumulator.
-// Latency from in_valid to out_valid: 4 + max($clog2(C_MACS) - 1, 0) enabled cycles
-// (4 for 1 and 2 MACs, 6 for 5, 7 for 10). The registered tree keeps Yosys from
+//   operands -> partial products -> products -> adder tree ($clog2(C_MACS) levels of
+//   two-input adders, a register after each inner level) -> sum -> accumulator.
+// Latency from in_valid to out_valid: 5 + max($clog2(C_MACS) - 1, 0) enabled cycles. The registered tree keeps Yosys from
 // merging the sum of products into one $macc cell, which it would build from LUTs
 // (about 2,000 LUTs for 10 products of 45 bits instead of 9 carry chains of 45), and
 // every adder's register sits in the slices of its own LUTs.
 // out_valid is high for one enabled cycle per dot product, with the sum on out_acc and
-// the tag given with its last phase (in_last); next_valid / next_acc / next_tag are
-// what out_* will hold after the next enabled edge (for a consumer that registers the
-// result itself). Sums wrap modulo 2^(C_DW + C_CW): exact
+// the tag given with its last phase (in_last). Sums wrap modulo 2^(C_DW + C_CW): exact
 // whenever the final sum fits, which the caller guarantees.
-// A C_DW x 18 product maps onto one MULT18X18 for C_DW <= 18 and onto two (a 17-bit
-// unsigned low part and a signed high part, added) for C_DW <= 35.
+// A C_DW x 18 product is one MULT18X18 for C_DW <= 18 and two (a 17-bit unsigned low
+// part and a signed high part, added a stage later) for C_DW <= 35.
 
 `resetall
 `timescale 1ns / 1ps
@@ -51,10 +48,6 @@ module dwt_mac #(
     output wire                   out_valid,
     output wire [C_DW+C_CW-1:0]   out_acc,
     output wire [C_TW-1:0]        out_tag,
-    // the finished dot product of the next enabled edge
-    output wire                   next_valid,
-    output wire [C_DW+C_CW-1:0]   next_acc,
-    output wire [C_TW-1:0]        next_tag,
     // an operation is somewhere in the pipeline
     output wire                   busy
 );
@@ -87,18 +80,47 @@ module dwt_mac #(
     reg [KW-1:0]          k1_q;
     reg                   v1_q;
 
-    // ---------------------------------------------------------------- stage 2: products
+    // ---------------------------------------------------------------- stage 2: partial products
+    // one 18 x 18 multiplier per partial product, between registers (the MULT18X18D's
+    // input and output registers): for C_DW > 18 the low 17 data bits (unsigned) and
+    // the signed high part separately, added in stage 3
+    localparam integer LW  = 17 + C_CW;                      // low partial product
+    localparam integer HDW = (C_DW > 18) ? C_DW - 17 : C_DW;  // data bits of the high part
+    localparam integer HPW = HDW + C_CW;                      // high partial product
+    reg [C_MACS*HPW-1:0]  ph_q;
+    reg [KW-1:0]          kp_q;
+    reg                   vp_q;
+
+    // ---------------------------------------------------------------- stage 3: products
     reg [C_MACS*C_AW-1:0] p_q;
-    reg [C_MACS*C_AW-1:0] p_d;
     reg [KW-1:0]          k2_q;
     reg                   v2_q;
-    integer               i;
+    wire [C_MACS*C_AW-1:0] p_d;
 
-    always @* begin
-        for (i = 0; i < C_MACS; i = i + 1) begin
-            p_d[i*C_AW +: C_AW] = $signed(a_q[i*C_DW +: C_DW]) * $signed(c_q[i*C_CW +: C_CW]);
+    genvar m;
+    generate
+        for (m = 0; m < C_MACS; m = m + 1) begin : g_mul
+            wire signed [C_CW-1:0] c = c_q[m*C_CW +: C_CW];
+            always @(posedge clk) begin
+                if (en) begin
+                    ph_q[m*HPW +: HPW] <= $signed(a_q[m*C_DW+C_DW-HDW +: HDW]) * c;
+                end
+            end
+            if (C_DW > 18) begin : g_split
+                reg [LW-1:0] pl_q;
+                always @(posedge clk) begin
+                    if (en) begin
+                        pl_q <= $signed({1'b0, a_q[m*C_DW +: 17]}) * c;
+                    end
+                end
+                // HPW + 17 = C_AW: the high part shifted needs no extension
+                assign p_d[m*C_AW +: C_AW] = {ph_q[m*HPW +: HPW], 17'd0} +
+                                             {{(C_AW-LW){pl_q[LW-1]}}, pl_q};
+            end else begin : g_one
+                assign p_d[m*C_AW +: C_AW] = ph_q[m*HPW +: HPW];
+            end
         end
-    end
+    endgenerate
 
     // ---------------------------------------------------------------- adder tree
     // level 0: the products; level lv: pairs of level lv - 1 added, registered for
@@ -193,8 +215,9 @@ module dwt_mac #(
             a_q  <= in_data;
             c_q  <= in_coef;
             k1_q <= {in_first, in_last, in_tag, in_bias};
+            kp_q <= k1_q;
             p_q  <= p_d;
-            k2_q <= k1_q;
+            k2_q <= kp_q;
             s_q  <= g_level[LEVELS].out;
             k3_q <= kt;
             if (v3_q) begin
@@ -209,12 +232,14 @@ module dwt_mac #(
     always @(posedge clk) begin
         if (rst) begin
             v1_q <= 1'b0;
+            vp_q <= 1'b0;
             v2_q <= 1'b0;
             v3_q <= 1'b0;
             v4_q <= 1'b0;
         end else if (en) begin
             v1_q <= in_valid;
-            v2_q <= v1_q;
+            vp_q <= v1_q;
+            v2_q <= vp_q;
             v3_q <= vt;
             v4_q <= v3_q && l3;
         end
@@ -223,10 +248,7 @@ module dwt_mac #(
     assign out_valid  = v4_q;
     assign out_acc    = acc_q;
     assign out_tag    = t4_q;
-    assign next_valid = v3_q && l3;
-    assign next_acc   = acc_d;
-    assign next_tag   = t3;
-    assign busy       = v1_q || v2_q || vt_busy || v3_q || v4_q;
+    assign busy       = v1_q || vp_q || v2_q || vt_busy || v3_q || v4_q;
 
 endmodule
 

@@ -4,8 +4,11 @@
 // order statistics k0 = (n-1)/2 and k1 = n/2 (the same one for odd n). Per bit, each
 // selection counts its candidates with a 0 in that bit (popcount tree): if its rank is
 // below that count the answer has a 0 there and the candidates with a 1 drop out, else a
-// 1 (rank minus the count, the zeros drop out). C_BITS cycles after start, med2 =
-// x(k0) + x(k1): twice the median, exact.
+// 1 (rank minus the count, the zeros drop out). The counts are registered: while a
+// selection decides bit b from the count in its register, the counts for bit b-1 of
+// both outcomes are formed (candidates with a 0, or with a 1, at b and a 0 at b-1) and
+// the decision picks one; so the count is off the decision's path. C_BITS + 1 cycles
+// after start (one to count the MSB), med2 = x(k0) + x(k1): twice the median, exact.
 
 `resetall
 `timescale 1ns / 1ps
@@ -59,24 +62,28 @@ module dwt_median_par #(
     reg [C_BITS-1:0] r0_q, r1_q, r0_d, r1_d;
     reg [SW-1:0]     step_q, step_d;
     reg              busy_q, busy_d;
+    reg              first_q, first_d;   // the first cycle: count the MSB
+    reg [PCW-1:0]    z0_q, z1_q, z0_d, z1_d;   // candidates with a 0 at the bit decided
 
     // ---------------------------------------------------------------- value array
     // value i in bits [i*C_BITS +: C_BITS]; shifted left once per selection step, so
     // its MSB is always the bit under examination
     reg [C_MAXN*C_BITS-1:0] val_q;
     reg [C_MAXN-1:0]        msb;
+    reg [C_MAXN-1:0]        nsb;            // the bit below it
     integer                 i;
 
     always @* begin
         for (i = 0; i < C_MAXN; i = i + 1) begin
             msb[i] = val_q[i*C_BITS + C_BITS - 1];
+            nsb[i] = val_q[i*C_BITS + C_BITS - 2];
         end
     end
 
     // per entry: shift while busy, else load when addressed (a decoder, no shifter)
     always @(posedge clk) begin
         for (i = 0; i < C_MAXN; i = i + 1) begin
-            if (en && busy_q) begin
+            if (en && busy_q && !first_q) begin
                 val_q[i*C_BITS +: C_BITS] <= {val_q[i*C_BITS +: C_BITS-1], 1'b0};
             end else if (en && load && load_idx == i[C_IW-1:0]) begin
                 val_q[i*C_BITS +: C_BITS] <= load_mag;
@@ -87,10 +94,17 @@ module dwt_median_par #(
     // ---------------------------------------------------------------- selections
     wire [C_MAXN-1:0] zeros0 = cand0_q & ~msb;
     wire [C_MAXN-1:0] zeros1 = cand1_q & ~msb;
-    wire [PCW-1:0]    z0, z1;
+    wire [C_MAXN-1:0] ones0  = cand0_q & msb;
+    wire [C_MAXN-1:0] ones1  = cand1_q & msb;
+    // next counts: after a 0 (first cycle: the MSB count itself), after a 1
+    wire [PCW-1:0]    za0, zb0, za1, zb1;
 
-    dwt_popcount #(.C_N(C_MAXN), .C_CW(PCW)) u_pc0 (.bits(zeros0), .count(z0));
-    dwt_popcount #(.C_N(C_MAXN), .C_CW(PCW)) u_pc1 (.bits(zeros1), .count(z1));
+    dwt_popcount #(.C_N(C_MAXN), .C_CW(PCW)) u_pca0 (
+        .bits(first_q ? zeros0 : zeros0 & ~nsb), .count(za0));
+    dwt_popcount #(.C_N(C_MAXN), .C_CW(PCW)) u_pcb0 (.bits(ones0 & ~nsb), .count(zb0));
+    dwt_popcount #(.C_N(C_MAXN), .C_CW(PCW)) u_pca1 (
+        .bits(first_q ? zeros1 : zeros1 & ~nsb), .count(za1));
+    dwt_popcount #(.C_N(C_MAXN), .C_CW(PCW)) u_pcb1 (.bits(ones1 & ~nsb), .count(zb1));
 
     wire [PCW-1:0] count_w = {{(PCW-C_IW){1'b0}}, count};
 
@@ -103,28 +117,35 @@ module dwt_median_par #(
         r1_d    = r1_q;
         step_d  = step_q;
         busy_d  = busy_q;
-        if (busy_q) begin
-            if (k0_q < z0) begin
+        first_d = 1'b0;
+        z0_d    = za0;           // first cycle: the MSB counts
+        z1_d    = za1;
+        if (busy_q && !first_q) begin
+            if (k0_q < z0_q) begin
                 cand0_d = zeros0;
                 r0_d    = {r0_q[C_BITS-2:0], 1'b0};
+                z0_d    = za0;
             end else begin
-                cand0_d = cand0_q & msb;
-                k0_d    = k0_q - z0;
+                cand0_d = ones0;
+                k0_d    = k0_q - z0_q;
                 r0_d    = {r0_q[C_BITS-2:0], 1'b1};
+                z0_d    = zb0;
             end
-            if (k1_q < z1) begin
+            if (k1_q < z1_q) begin
                 cand1_d = zeros1;
                 r1_d    = {r1_q[C_BITS-2:0], 1'b0};
+                z1_d    = za1;
             end else begin
-                cand1_d = cand1_q & msb;
-                k1_d    = k1_q - z1;
+                cand1_d = ones1;
+                k1_d    = k1_q - z1_q;
                 r1_d    = {r1_q[C_BITS-2:0], 1'b1};
+                z1_d    = zb1;
             end
             step_d = step_q - 1'b1;
             if (step_q == {SW{1'b0}}) begin
                 busy_d = 1'b0;
             end
-        end else if (start) begin
+        end else if (!busy_q && start) begin
             cand0_d = ~({C_MAXN{1'b1}} << count);
             cand1_d = ~({C_MAXN{1'b1}} << count);
             k0_d    = (count_w - 1'b1) >> 1;
@@ -133,6 +154,7 @@ module dwt_median_par #(
             r1_d    = {C_BITS{1'b0}};
             step_d  = C_BITS[SW-1:0] - 1'b1;
             busy_d  = 1'b1;
+            first_d = 1'b1;
         end
     end
 
@@ -145,14 +167,18 @@ module dwt_median_par #(
             r0_q    <= r0_d;
             r1_q    <= r1_d;
             step_q  <= step_d;
+            z0_q    <= z0_d;
+            z1_q    <= z1_d;
         end
     end
 
     always @(posedge clk) begin
         if (rst) begin
-            busy_q <= 1'b0;
+            busy_q  <= 1'b0;
+            first_q <= 1'b0;
         end else if (en) begin
-            busy_q <= busy_d;
+            busy_q  <= busy_d;
+            first_q <= first_d;
         end
     end
 

@@ -5,9 +5,11 @@
 // candidate of a selection when its bits above b equal that selection's answer so far;
 // the candidates with a 0 at bit b are counted, and at the last value of the pass the
 // selection decides bit b as dwt_median_par does. med2 = x(k0) + x(k1), exact, about
-// C_BITS * n cycles after start.
-// Reads: rd_req asks for value rd_idx (0 .. n-1); the core answers on the next enabled
-// cycle with rd_valid = 1 and the magnitude on rd_mag.
+// C_BITS * (n + 1) cycles after start. Two stages: the tests of an arriving value are
+// registered, then counted; so a pass's bit is known one cycle after its last value,
+// and a cycle without a read separates the passes.
+// Reads: rd_req asks for value rd_idx (0 .. n-1); the core answers in order, a fixed
+// number of enabled cycles later, with rd_valid = 1 and the magnitude on rd_mag.
 
 `resetall
 `timescale 1ns / 1ps
@@ -67,13 +69,23 @@ module dwt_median_ser #(
     reg [C_IW-1:0]   k0_q, k1_q, k0_d, k1_d;
     reg [C_IW-1:0]   z0_q, z1_q, z0_d, z1_d;
 
-    wire             issue = busy_q && (rpass_q != {SW{1'b0}});
+    reg              gap_q, gap_d;       // no read this cycle: a pass was just issued
+    // stage 2: the arriving value's tests, registered
+    reg              tv_q;               // a value was tested
+    reg              tlast_q;            // ... the last of its pass
+    reg              tz0_q, tz1_q;       // ... a candidate of selection 0 / 1 with a 0
+    reg [C_BITS-1:0] tbit_q;             // ... the bit its pass decides
 
+    wire             issue = busy_q && (rpass_q != {SW{1'b0}}) && !gap_q;
+
+    // stage 1: the arriving value against the answers so far
     wire              zero  = (rd_mag & bit_q) == {C_BITS{1'b0}};
     wire              cand0 = ((rd_mag ^ pref0_q) & above_q) == {C_BITS{1'b0}};
     wire              cand1 = ((rd_mag ^ pref1_q) & above_q) == {C_BITS{1'b0}};
-    wire [C_IW-1:0]   z0n   = z0_q + {{(C_IW-1){1'b0}}, cand0 && zero};
-    wire [C_IW-1:0]   z1n   = z1_q + {{(C_IW-1){1'b0}}, cand1 && zero};
+    wire              alast = (ai_q == n_q - 1'b1);
+    // stage 2: the counts and, after the last value of a pass, its bit
+    wire [C_IW-1:0]   z0n   = z0_q + {{(C_IW-1){1'b0}}, tz0_q};
+    wire [C_IW-1:0]   z1n   = z1_q + {{(C_IW-1){1'b0}}, tz1_q};
 
     always @* begin
         busy_d  = busy_q;
@@ -89,6 +101,7 @@ module dwt_median_ser #(
         k1_d    = k1_q;
         z0_d    = z0_q;
         z1_d    = z1_q;
+        gap_d   = 1'b0;
         if (!busy_q) begin
             if (start) begin
                 busy_d  = 1'b1;
@@ -108,35 +121,43 @@ module dwt_median_ser #(
         end else begin
             if (issue) begin
                 if (ri_q == n_q - 1'b1) begin
+                    // a cycle without a read between passes, so that the first value
+                    // of the next pass meets the bit this one decides (stage 2)
                     ri_d    = {C_IW{1'b0}};
                     rpass_d = rpass_q - 1'b1;
+                    gap_d   = 1'b1;
                 end else begin
                     ri_d = ri_q + 1'b1;
                 end
             end
             if (rd_valid) begin
-                if (ai_q == n_q - 1'b1) begin
-                    // last value of the pass: decide bit bit_q of both answers
-                    if (k0_q >= z0n) begin
-                        k0_d    = k0_q - z0n;
-                        pref0_d = pref0_q | bit_q;
-                    end
-                    if (k1_q >= z1n) begin
-                        k1_d    = k1_q - z1n;
-                        pref1_d = pref1_q | bit_q;
-                    end
-                    z0_d    = {C_IW{1'b0}};
-                    z1_d    = {C_IW{1'b0}};
+                if (alast) begin
                     ai_d    = {C_IW{1'b0}};
                     bit_d   = bit_q >> 1;
                     above_d = above_q | bit_q;
-                    if (bit_q[0]) begin
+                end else begin
+                    ai_d = ai_q + 1'b1;
+                end
+            end
+            if (tv_q) begin
+                if (tlast_q) begin
+                    // last value of the pass: decide bit tbit_q of both answers
+                    if (k0_q >= z0n) begin
+                        k0_d    = k0_q - z0n;
+                        pref0_d = pref0_q | tbit_q;
+                    end
+                    if (k1_q >= z1n) begin
+                        k1_d    = k1_q - z1n;
+                        pref1_d = pref1_q | tbit_q;
+                    end
+                    z0_d = {C_IW{1'b0}};
+                    z1_d = {C_IW{1'b0}};
+                    if (tbit_q[0]) begin
                         busy_d = 1'b0;
                     end
                 end else begin
                     z0_d = z0n;
                     z1_d = z1n;
-                    ai_d = ai_q + 1'b1;
                 end
             end
         end
@@ -156,14 +177,22 @@ module dwt_median_ser #(
             k1_q    <= k1_d;
             z0_q    <= z0_d;
             z1_q    <= z1_d;
+            tlast_q <= alast;
+            tz0_q   <= cand0 && zero;
+            tz1_q   <= cand1 && zero;
+            tbit_q  <= bit_q;
         end
     end
 
     always @(posedge clk) begin
         if (rst) begin
             busy_q <= 1'b0;
+            gap_q  <= 1'b0;
+            tv_q   <= 1'b0;
         end else if (en) begin
             busy_q <= busy_d;
+            gap_q  <= gap_d;
+            tv_q   <= rd_valid && busy_q;
         end
     end
 

@@ -7,14 +7,6 @@
 //   saturated to C_DATA_WIDTH bits (y_sat reports it for the status word).
 // - A mode-3 word is the coefficient rounded half up to C_COEF_FRAC fraction bits,
 //   (v + 2^(5-C)) >>> (6-C), sign-extended to 32 bits.
-// Timing: fifo_fwft shows a word written at edge k from edge k+1. So that every word
-// still leaves in the cycle after the one it is complete in, the parts push it one
-// step ahead: samples from the MAC array's next result (y_* is dwt_mac's next_*), dump
-// words from reads issued one step early, the status word as the frame machine enters
-// S_STATUS. That word is then counted one step early, so the advance test discounts
-// it (pend_q). The one exception is a truncated frame's status word (st_trunc), whose
-// cause arrives in its own cycle: it leaves one cycle later than the others would.
-//
 // Interface: pushes (status, sample, dump word; at most one per cycle, in that order
 // of precedence); the FSL master side; adv.
 
@@ -36,10 +28,9 @@ module dwt_out #(
 
     // status word
     input  wire                     st_push,
-    input  wire                     st_trunc,
     input  wire [31:0]              st_word,
 
-    // final sample: the MAC result of the next enabled edge
+    // final sample: a MAC result
     input  wire                     y_valid,
     input  wire [C_DATA_WIDTH+28:0] y_acc,
     output wire                     y_sat,
@@ -101,11 +92,10 @@ module dwt_out #(
     // ---------------------------------------------------------------- FIFO
     reg         push;
     reg  [32:0] push_word;              // {control, data}
-    reg         pend_q;                 // the last word pushed is counted one step early
     wire [32:0] head;
     wire        exists;
     wire [4:0]  count;
-    wire        full;                   // never reached: adv stops pushes at 15 + 1
+    wire        full;                   // never reached: adv stops pushes at 15
 
     always @* begin
         push      = 1'b1;
@@ -118,14 +108,6 @@ module dwt_out #(
             push_word = {1'b0, d_out};
         end else begin
             push = 1'b0;
-        end
-    end
-
-    always @(posedge clk) begin
-        if (rst) begin
-            pend_q <= 1'b0;
-        end else if (adv) begin
-            pend_q <= push && !st_trunc;
         end
     end
 
@@ -145,7 +127,7 @@ module dwt_out #(
         .count(count)
     );
 
-    assign adv       = (count - {4'd0, pend_q}) < STALL;
+    assign adv       = (count < STALL);
     assign m_write   = exists && !m_full;
     assign m_data    = head[31:0];
     assign m_control = head[32];

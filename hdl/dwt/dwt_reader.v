@@ -7,12 +7,12 @@
 //
 // Interface: pass starts with their level (start_lvl; the dump uses levels); q_room:
 // the feed's queue can take the word read now; the RAM address (the RAM reads at every
-// enabled edge); w_*: what the RAM's output register holds (a word for the queue, to be
-// thresholded or not, for the dump, for the median); idle; dump_done: idle one step
-// late, because a dump issues its first read in its start cycle so that its words
-// reach the output FIFO one step ahead (see dwt_out). Parameters: the RAM map (docs/design.md §4.2) as
-// tables of 8 entries indexed by level: C_LENS (L_j), C_DBASES (cD_j), C_ABASES (the
-// approximation of level j, j = 0: the window). Every register advances when adv = 1.
+// enabled edge; a word leaves its output register two enabled edges after its
+// address); q_inflight: a word for the queue is between the two; w_*: what the RAM's
+// output register holds (a word for the queue, to be thresholded or not, for the dump,
+// for the median); idle. Parameters: the RAM map (docs/design.md §4.2) as tables of 8
+// entries indexed by level: C_LENS (L_j), C_DBASES (cD_j), C_ABASES (the approximation
+// of level j, j = 0: the window). Every register advances only when adv = 1.
 
 `resetall
 `timescale 1ns / 1ps
@@ -49,12 +49,12 @@ module dwt_reader #(
 
     // RAM read port and what its output register holds
     output reg  [C_RA-1:0] rd_addr,
+    output wire            q_inflight,  // a word for the queue is in the RAM
     output wire            w_queue,     // a word for the feed's queue ...
     output wire            w_thr,       // ... to be thresholded (cD of a synthesis)
     output wire            w_dump,      // a word for the output FIFO
     output wire            w_med,       // a value for the serial median
-    output wire            idle,
-    output wire            dump_done
+    output wire            idle
 );
 
     // ---------------------------------------------------------------- parameters
@@ -94,36 +94,12 @@ module dwt_reader #(
     reg  [IW-1:0]   len_q, len_d;       // analysis: length of the folded sequence
     reg  [2:0]      dlvl_q, dlvl_d;     // dump: level of the region
     reg             dca_q, dca_d;       // dump: the region is cA_J
-    reg             rv_q;               // the RAM output register holds a word ...
-    reg  [1:0]      rk_q;               // ... of this kind
-    reg             dump_done_q;
+    reg             rv_q;               // the RAM holds a word read for ...
+    reg  [1:0]      rk_q;               // ... this kind
+    reg             rv2_q;              // the RAM's output register holds a word ...
+    reg  [1:0]      rk2_q;              // ... of this kind
     reg             issue;
     reg  [1:0]      kind;
-
-    // a dump issues its first read in its start cycle: its registers as they would
-    // be one step later (the other passes start in the next cycle)
-    reg  [1:0]      mode_c;
-    reg  [NW-1:0]   left_c, m_c;
-    reg  [C_RA-1:0] base_c;
-    reg  [2:0]      dlvl_c;
-    reg             dca_c;
-
-    always @* begin
-        mode_c = mode_q;
-        left_c = left_q;
-        m_c    = m_q;
-        base_c = base_q;
-        dlvl_c = dlvl_q;
-        dca_c  = dca_q;
-        if (dump_start) begin
-            mode_c = R_DUMP;
-            left_c = {2'b00, len_of(levels)};
-            m_c    = {NW{1'b0}};
-            base_c = abase_of(levels);
-            dlvl_c = levels;
-            dca_c  = 1'b1;
-        end
-    end
 
     // ---------------------------------------------------------------- symmetric extension
     wire signed [NW-1:0] m_s   = $signed(m_q);
@@ -145,19 +121,19 @@ module dwt_reader #(
     wire [IW-1:0] syn_nwin = (syn_len + 1'b1) >> 1;
 
     always @* begin
-        mode_d  = mode_c;
-        left_d  = left_c;
-        m_d     = m_c;
+        mode_d  = mode_q;
+        left_d  = left_q;
+        m_d     = m_q;
         sel_d   = sel_q;
-        base_d  = base_c;
+        base_d  = base_q;
         based_d = based_q;
         len_d   = len_q;
-        dlvl_d  = dlvl_c;
-        dca_d   = dca_c;
+        dlvl_d  = dlvl_q;
+        dca_d   = dca_q;
         issue   = 1'b0;
-        rd_addr = base_c + m_c[C_RA-1:0];
+        rd_addr = base_q + m_q[C_RA-1:0];
         kind    = RK_QUEUE;
-        case (mode_c)
+        case (mode_q)
             R_ANA: begin
                 issue   = q_room;
                 rd_addr = base_q + sym[C_RA-1:0];
@@ -177,36 +153,36 @@ module dwt_reader #(
                 kind    = RK_MED;
             end
         endcase
-        if (issue && mode_c != R_NONE) begin
-            left_d = left_c - 1'b1;
-            if (mode_c == R_SYN) begin
+        if (issue && mode_q != R_NONE) begin
+            left_d = left_q - 1'b1;
+            if (mode_q == R_SYN) begin
                 sel_d = !sel_q;
                 if (sel_q) begin
-                    m_d = m_c + 1'b1;
+                    m_d = m_q + 1'b1;
                 end
             end else begin
-                m_d = m_c + 1'b1;
+                m_d = m_q + 1'b1;
             end
-            if (left_c == {{(NW-1){1'b0}}, 1'b1}) begin
+            if (left_q == {{(NW-1){1'b0}}, 1'b1}) begin
                 mode_d = R_NONE;
-                if (mode_c == R_DUMP) begin
+                if (mode_q == R_DUMP) begin
                     // next region: cA_J -> cD_J -> cD_(J-1) -> ... -> cD_1
                     m_d = {NW{1'b0}};
-                    if (dca_c) begin
+                    if (dca_q) begin
                         mode_d = R_DUMP;
                         dca_d  = 1'b0;
-                        base_d = dbase_of(dlvl_c);
-                        left_d = {2'b00, len_of(dlvl_c)};
-                    end else if (dlvl_c != 3'd1) begin
+                        base_d = dbase_of(dlvl_q);
+                        left_d = {2'b00, len_of(dlvl_q)};
+                    end else if (dlvl_q != 3'd1) begin
                         mode_d = R_DUMP;
-                        dlvl_d = dlvl_c - 1'b1;
-                        base_d = dbase_of(dlvl_c - 1'b1);
-                        left_d = {2'b00, len_of(dlvl_c - 1'b1)};
+                        dlvl_d = dlvl_q - 1'b1;
+                        base_d = dbase_of(dlvl_q - 1'b1);
+                        left_d = {2'b00, len_of(dlvl_q - 1'b1)};
                     end
                 end
             end
         end
-        // analysis / synthesis set-up (the frame machine starts one pass at a time)
+        // pass set-up (the frame machine starts one pass at a time)
         if (ana_start) begin
             // level start_lvl from the approximation of level start_lvl - 1
             mode_d = R_ANA;
@@ -224,6 +200,14 @@ module dwt_reader #(
             base_d  = abase_of(start_lvl);
             based_d = dbase_of(start_lvl);
         end
+        if (dump_start) begin
+            mode_d = R_DUMP;
+            left_d = {2'b00, len_of(levels)};
+            m_d    = {NW{1'b0}};
+            base_d = abase_of(levels);
+            dlvl_d = levels;
+            dca_d  = 1'b1;
+        end
         if (med_start) begin
             based_d = dbase_of(lvl);
         end
@@ -240,6 +224,7 @@ module dwt_reader #(
             dlvl_q  <= dlvl_d;
             dca_q   <= dca_d;
             rk_q    <= kind;
+            rk2_q   <= rk_q;
         end
     end
 
@@ -247,20 +232,20 @@ module dwt_reader #(
         if (rst) begin
             mode_q      <= R_NONE;
             rv_q        <= 1'b0;
-            dump_done_q <= 1'b0;
+            rv2_q       <= 1'b0;
         end else if (adv) begin
             mode_q      <= mode_d;
             rv_q        <= issue;
-            dump_done_q <= (mode_c == R_NONE) && !rv_q;
+            rv2_q       <= rv_q;
         end
     end
 
-    assign w_queue   = rv_q && (rk_q == RK_QUEUE || rk_q == RK_QTHR);
-    assign w_thr     = (rk_q == RK_QTHR);
-    assign w_dump    = rv_q && (rk_q == RK_DUMP);
-    assign w_med     = rv_q && (rk_q == RK_MED);
-    assign idle      = (mode_q == R_NONE) && !rv_q;
-    assign dump_done = dump_done_q;
+    assign q_inflight = rv_q && (rk_q == RK_QUEUE || rk_q == RK_QTHR);
+    assign w_queue    = rv2_q && (rk2_q == RK_QUEUE || rk2_q == RK_QTHR);
+    assign w_thr      = (rk2_q == RK_QTHR);
+    assign w_dump     = rv2_q && (rk2_q == RK_DUMP);
+    assign w_med      = rv2_q && (rk2_q == RK_MED);
+    assign idle       = (mode_q == R_NONE) && !rv_q && !rv2_q;
 
     // the top bits of the fold, which the bounds leave unused
     wire unused_bits = ^sym[NW-1:C_RA];

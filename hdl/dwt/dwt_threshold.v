@@ -115,7 +115,6 @@ module dwt_threshold #(
     wire [C_MW-1:0] med_count = med_len[C_MW-1:0];
     // magnitudes truncated to 2 fraction bits
     wire [W-1:0]    load_abs  = med_word[W-1] ? -med_word : med_word;
-    wire [W-1:0]    rd_abs    = rd_word[W-1] ? -rd_word : rd_word;
 
     generate
         if (C_MEDIAN_STYLE == 1) begin : g_med_par
@@ -140,6 +139,7 @@ module dwt_threshold #(
             // the read side is for the serial style only
             wire unused_par = ^{med_rd_valid, load_abs[F-3:0]};
         end else begin : g_med_ser
+            wire [W-1:0] rd_abs = rd_word[W-1] ? -rd_word : rd_word;
             dwt_median_ser #(
                 .C_BITS(B),
                 .C_MAXN(L1),
@@ -158,7 +158,7 @@ module dwt_threshold #(
                 .med2(med2)
             );
             // the loads are for the parallel style only
-            wire unused_ser = ^{med_load, med_idx, load_abs};
+            wire unused_ser = ^{med_load, med_idx, load_abs, rd_abs[W-1], rd_abs[F-3:0]};
         end
     endgenerate
 
@@ -187,15 +187,22 @@ module dwt_threshold #(
     );
 
     // ---------------------------------------------------------------- soft / hard
-    wire rd_gt = rd_abs > t_cur;
+    // |v| > T as v > T or v < -T (T >= 0): two compares beside the two sums, no
+    // magnitude in front of them
+    wire signed [W-1:0] v     = rd_word;
+    wire signed [W-1:0] t_pos = t_cur;
+    wire signed [W-1:0] t_neg = -t_cur;
+    wire                above = v > t_pos;
+    wire                below = v < t_neg;
+    wire [W-1:0]        v_sub = rd_word - t_cur;
+    wire [W-1:0]        v_add = rd_word + t_cur;
 
     always @* begin
         q_word = rd_word;
         if (rd_thr) begin
             case (mode)
-                MODE_SOFT: q_word = !rd_gt ? {W{1'b0}} :
-                                    rd_word[W-1] ? rd_word + t_cur : rd_word - t_cur;
-                MODE_HARD: q_word = rd_gt ? rd_word : {W{1'b0}};
+                MODE_SOFT: q_word = above ? v_sub : below ? v_add : {W{1'b0}};
+                MODE_HARD: q_word = (above || below) ? rd_word : {W{1'b0}};
                 MODE_NONE: q_word = rd_word;
                 default:   q_word = rd_word;
             endcase
