@@ -20,11 +20,9 @@ from __future__ import annotations
 
 import os
 import random
-from dataclasses import dataclass
 
 import cocotb
 import pytest
-from cocotb.clock import Clock
 from cocotb.triggers import (
     ClockCycles,
     Event,
@@ -32,14 +30,21 @@ from cocotb.triggers import (
     ReadOnly,
     RisingEdge,
     Timer,
-    with_timeout,
 )
-from cocotb.utils import get_sim_time
 from cocotbext.uart import UartSink, UartSource
 
 import harness
-from bfm.fsl import Scoreboard
+from bfm.bench import Bench
 from bfm.opb import OpbMaster, OpbMonitor
+from bfm.scoreboard import Scoreboard
+from bfm.uart import (
+    IrqMonitor,
+    LineDecoder,
+    LineDriver,
+    LineFormat,
+    now_ps,
+    until_ps,
+)
 
 # register offsets and bits (UART Lite map + extensions, see the RTL header)
 RX_FIFO, TX_FIFO, STAT, CTRL = 0x00, 0x04, 0x08, 0x0C
@@ -52,198 +57,9 @@ LN_BREAK, LN_TX_DROP, LN_TX_BUSY, LN_RX_BUSY, LN_RX_LINE = 0x01, 0x02, 0x04, 0x0
 CORE = "opb_uart_buffered"
 
 
-# ============================================================================ line models
-def parity_bit(value: int, data_bits: int, odd: bool) -> int:
-    """The parity bit that makes the count of ones in data + parity even (odd)."""
-    ones = bin(value & ((1 << data_bits) - 1)).count("1")
-    return (ones + int(odd)) & 1
-
-
-@dataclass(frozen=True)
-class LineFormat:
-    """Frame format: 1 start bit, `data_bits` LSB first, optional parity, 1 stop bit."""
-
-    data_bits: int = 8
-    parity: str | None = None        # None, "even" or "odd"
-
-    @property
-    def frame_bits(self) -> int:
-        return self.data_bits + (self.parity is not None) + 2
-
-    def levels(self, value: int, *, bad_parity: bool = False, stop: int = 1) -> list[int]:
-        bits = [0] + [(value >> i) & 1 for i in range(self.data_bits)]
-        if self.parity is not None:
-            bits.append(parity_bit(value, self.data_bits, self.parity == "odd") ^ bad_parity)
-        return bits + [stop]
-
-
-def _now_ps() -> int:
-    return int(get_sim_time(unit="ps"))
-
-
-async def _until_ps(t_ps: int) -> None:
-    delay = t_ps - _now_ps()
-    if delay > 0:
-        await Timer(delay, "ps")
-
-
-@dataclass(frozen=True)
-class Frame:
-    """A frame decoded from the line: data, parity / stop bit checks, start-bit edge."""
-
-    data: int
-    parity_ok: bool
-    stop_ok: bool
-    start_ps: int
-
-
-class LineDecoder:
-    """Decodes the DUT's TX line: waits for a falling edge, samples every bit in its
-    middle at its own bit time (`bit_ps`), checks parity and the stop bit. Frames go to
-    `frames` and to the callbacks. Knows nothing of the RTL."""
-
-    def __init__(self, signal, fmt: LineFormat, bit_ps: int) -> None:
-        self.signal, self.fmt, self.bit_ps = signal, fmt, bit_ps
-        self.frames: list[Frame] = []
-        self.callbacks: list = []
-        self.busy = False
-        self.starts: list[int] = []     # every falling edge that began a frame (ps)
-        self._started = Event()
-        self._task = cocotb.start_soon(self._run())
-
-    def clear(self) -> None:
-        self.frames.clear()
-
-    async def wait_start(self, since_ps: int) -> int:
-        """The time of the first start-bit edge at or after `since_ps` (waits for it)."""
-        while True:
-            later = [t for t in self.starts if t >= since_ps]
-            if later:
-                return later[0]
-            self._started.clear()
-            await self._started.wait()
-
-    async def _run(self) -> None:
-        f = self.fmt
-        while True:
-            await FallingEdge(self.signal)
-            t0 = _now_ps()
-            self.busy = True
-            self.starts.append(t0)
-            self._started.set()
-            samples = []
-            for k in range(f.frame_bits):
-                await _until_ps(t0 + k * self.bit_ps + self.bit_ps // 2)
-                samples.append(int(self.signal.value))
-            self.busy = False
-            if samples[0] != 0:
-                continue                # a glitch, not a start bit
-            data = sum(b << i for i, b in enumerate(samples[1:1 + f.data_bits]))
-            parity_ok = True
-            if f.parity is not None:
-                parity_ok = samples[1 + f.data_bits] == parity_bit(data, f.data_bits,
-                                                                    f.parity == "odd")
-            frame = Frame(data, parity_ok, samples[-1] == 1, t0)
-            self.frames.append(frame)
-            for fn in self.callbacks:
-                fn(frame)
-            if samples[-1] == 0 and not int(self.signal.value):
-                await RisingEdge(self.signal)
-
-
-class LineDriver:
-    """Drives the DUT's RX line from the frame definition, asynchronously to the clock:
-    frames at any bit time (baud error), wrong parity, stop bit 0, low pulses (glitches,
-    breaks). Times are absolute (no drift over a stream); `sent` keeps what was sent
-    with the time its stop bit began."""
-
-    def __init__(self, signal, fmt: LineFormat, bit_ps: int) -> None:
-        self.signal, self.fmt, self.bit_ps = signal, fmt, bit_ps
-        self.sent: list[tuple[int, int]] = []     # (value, stop-bit start in ps)
-        signal.value = 1
-
-    async def send(self, values, *, bit_ps: int | None = None, bad_parity: bool = False,
-                   stop: int = 1, gap_bits: float = 0.0) -> None:
-        """Frames back to back (plus `gap_bits` of idle after each)."""
-        bit = bit_ps or self.bit_ps
-        t = _now_ps()
-        for v in values:
-            levels = self.fmt.levels(v, bad_parity=bad_parity, stop=stop)
-            for i, level in enumerate(levels):
-                self.signal.value = level
-                if i == len(levels) - 1:
-                    self.sent.append((v, _now_ps()))
-                t += bit
-                await _until_ps(t)
-            self.signal.value = 1
-            t += int(gap_bits * bit)
-            await _until_ps(t)
-
-    async def send_spiked(self, value: int, bit: int, offset: float, width: float) -> None:
-        """One frame whose bit `bit` (0 = start) is inverted from `offset` to `offset +
-        width` of a bit time: a noise spike."""
-        levels = self.fmt.levels(value)
-        t = _now_ps()
-        for i, level in enumerate(levels):
-            self.signal.value = level
-            if i == bit:
-                await _until_ps(t + int(offset * self.bit_ps))
-                self.signal.value = 1 - level
-                await _until_ps(t + int((offset + width) * self.bit_ps))
-                self.signal.value = level
-            if i == len(levels) - 1:
-                self.sent.append((value, _now_ps()))
-            t += self.bit_ps
-            await _until_ps(t)
-        self.signal.value = 1
-
-    async def low(self, duration_ps: int) -> None:
-        """Hold the line at 0 for `duration_ps` (a glitch or a break), then 1."""
-        self.signal.value = 0
-        await Timer(duration_ps, "ps")
-        self.signal.value = 1
-
-    async def idle(self, bits: float) -> None:
-        self.signal.value = 1
-        await Timer(int(bits * self.bit_ps), "ps")
-
-
-class IrqMonitor:
-    """Records the rising edges of Interrupt and checks each pulse lasts one clock."""
-
-    def __init__(self, signal, period_ps: int, log) -> None:
-        self.signal, self.period_ps, self.log = signal, period_ps, log
-        self.pulses: list[int] = []
-        self.bad: list[str] = []
-        self.pulse = Event()
-        self._task = cocotb.start_soon(self._run())
-
-    def clear(self) -> None:
-        self.pulses.clear()
-
-    async def _run(self) -> None:
-        while True:
-            await RisingEdge(self.signal)
-            t0 = _now_ps()
-            self.pulses.append(t0)
-            self.pulse.set()
-            self.pulse.clear()
-            await FallingEdge(self.signal)
-            width = (_now_ps() - t0) / self.period_ps
-            if width != 1:
-                self.bad.append(f"Interrupt pulse at {t0} ps lasted {width:g} clocks")
-                self.log.error(self.bad[-1])
-
-    def assert_clean(self) -> None:
-        assert not self.bad, self.bad[0]
-        assert int(self.signal.value) == 0, "Interrupt stuck at 1"
-
-
 # ============================================================================ bench
-class TB:
+class TB(Bench):
     def __init__(self, dut) -> None:
-        self.dut = dut
-        self.log = dut._log
         p = harness.param
         self.base = p("C_BASEADDR")
         self.high = p("C_HIGHADDR")
@@ -257,9 +73,12 @@ class TB:
         for name in ("OPB_ABus", "OPB_DBus", "Sl_DBus"):
             assert len(getattr(dut, name)) == 32
         assert len(dut.OPB_BE) == 4
-        self.fmt = LineFormat(self.data_bits,
-                              ("odd" if self.odd else "even") if self.use_parity else None)
-        self.period_ps = round(1e12 / self.clk_freq)
+        self.fmt = LineFormat(
+            self.data_bits, ("odd" if self.odd else "even") if self.use_parity else None
+        )
+        super().__init__(
+            dut, dut.OPB_Clk, round(1e12 / self.clk_freq), start_clock=False, clock_impl="gpi"
+        )
         self.bit_ps = round(1e12 / self.baud)
         self.frame_ps = self.fmt.frame_bits * self.bit_ps
         self.frame_cycles = self.frame_ps / self.period_ps
@@ -267,18 +86,18 @@ class TB:
         dut.OPB_Rst.value = 1
         dut.RX.value = 1
         self.opb = OpbMaster(dut, dut.OPB_Clk)
-        self.mon = OpbMonitor(dut, dut.OPB_Clk, claims=lambda a: self.base <= a <= self.high,
-                              reset=dut.OPB_Rst)
+        self.mon = OpbMonitor(
+            dut, dut.OPB_Clk, claims=lambda a: self.base <= a <= self.high, reset=dut.OPB_Rst
+        )
         self.line_out = LineDecoder(dut.TX, self.fmt, self.bit_ps)
         self.line_in = LineDriver(dut.RX, self.fmt, self.bit_ps)
         self.irq = IrqMonitor(dut.Interrupt, self.period_ps, self.log)
-        Clock(dut.OPB_Clk, self.period_ps, unit="ps", impl="gpi").start(start_high=False)
+        self.clock.start(start_high=False)
 
     # -------------------------------------------------------------- helpers
-    async def within(self, awaitable, frames: float):
+    async def within_frames(self, awaitable, frames: float):
         """Await with a bound of `frames` frame times (plus 2000 clocks)."""
-        limit = int(frames * self.frame_ps) + 2000 * self.period_ps
-        return await with_timeout(awaitable, limit, "ps")
+        return await self.within(awaitable, frames * self.frame_cycles + 2000)
 
     async def reset(self, arm: bool = True) -> None:
         """OPB_Rst for 3 clocks; with `arm`, then one idle frame time, after which the
@@ -322,19 +141,23 @@ class TB:
 
     async def wait_frames_out(self, n: int, frames: float | None = None) -> None:
         """Until the line decoder has n frames."""
+
         async def _wait():
             while len(self.line_out.frames) < n:
                 await Timer(self.bit_ps, "ps")
             while self.line_out.busy:
                 await Timer(self.bit_ps, "ps")
-        await self.within(_wait(), frames if frames is not None else n + 4)
+
+        await self.within_frames(_wait(), frames if frames is not None else n + 4)
 
     async def wait_rx_count(self, n: int, frames: float) -> None:
         """Until RX_OCC >= n, polling once per frame time."""
+
         async def _wait():
             while await self.rd(RX_OCC) < n:
                 await Timer(self.frame_ps // 2, "ps")
-        await self.within(_wait(), frames)
+
+        await self.within_frames(_wait(), frames)
 
     def cycles(self, ps: int) -> float:
         return ps / self.period_ps
@@ -350,8 +173,14 @@ def rng_for(tb: TB) -> random.Random:
 
 
 def info_word(tb: TB) -> int:
-    return (0x01 << 24 | tb.odd << 13 | tb.use_parity << 12 | tb.data_bits << 8
-            | (tb.rx_depth.bit_length() - 1) << 4 | (tb.tx_depth.bit_length() - 1))
+    return (
+        0x01 << 24
+        | tb.odd << 13
+        | tb.use_parity << 12
+        | tb.data_bits << 8
+        | (tb.rx_depth.bit_length() - 1) << 4
+        | (tb.tx_depth.bit_length() - 1)
+    )
 
 
 # ============================================================================ tests
@@ -365,8 +194,16 @@ async def reset_values(dut) -> None:
     assert int(dut.TX.value) == 1 and int(dut.Interrupt.value) == 0
     assert await tb.stat() == ST_TX_EMPTY
     assert await tb.rd(RX_FIFO) == 0
-    for off, exp in ((RX_OCC, 0), (TX_OCC, 0), (RX_THR, 0), (IRQ_CFG, 0),
-                     (INFO, info_word(tb)), (LINE, LN_RX_LINE), (TX_FIFO, 0), (CTRL, 0)):
+    for off, exp in (
+        (RX_OCC, 0),
+        (TX_OCC, 0),
+        (RX_THR, 0),
+        (IRQ_CFG, 0),
+        (INFO, info_word(tb)),
+        (LINE, LN_RX_LINE),
+        (TX_FIFO, 0),
+        (CTRL, 0),
+    ):
         got = await tb.rd(off)
         assert got == exp, f"register 0x{off:02x} = 0x{got:08x} after reset, expected 0x{exp:08x}"
     await tb.wr(RX_THR, 0xFFFF_1234)
@@ -388,10 +225,17 @@ async def address_decode(dut) -> None:
     tb = TB(dut)
     await tb.reset()
     size = tb.high - tb.base + 1
-    outside = [tb.base - 4, tb.base - 1, tb.high + 1, tb.high + 4, tb.base ^ 0x8000_0000,
-               tb.base + 2 * size, (tb.base + 4) ^ size]
+    outside = [
+        tb.base - 4,
+        tb.base - 1,
+        tb.high + 1,
+        tb.high + 4,
+        tb.base ^ 0x8000_0000,
+        tb.base + 2 * size,
+        (tb.base + 4) ^ size,
+    ]
     for addr in outside:
-        t = await tb.opb.transfer(addr, rnw=False, data=0x41)      # TX FIFO's offset 4
+        t = await tb.opb.transfer(addr, rnw=False, data=0x41)  # TX FIFO's offset 4
         assert t.timeout, f"write of 0x{addr:08x} (outside the range) was acknowledged"
         t = await tb.opb.transfer(addr, rnw=True)
         assert t.timeout, f"read of 0x{addr:08x} (outside the range) was acknowledged"
@@ -443,7 +287,7 @@ async def byte_lanes(dut) -> None:
     await tb.wait_frames_out(1)
     assert [f.data for f in tb.line_out.frames] == [0x5A & tb.data_mask]
     # RX read without lane 0: data masked, not popped; STAT without lane 0: not cleared
-    await tb.line_in.send([0x3C], stop=0)                 # framing error
+    await tb.line_in.send([0x3C], stop=0)  # framing error
     await tb.line_in.idle(2)
     await tb.line_in.send([0x3C & tb.data_mask])
     await tb.wait_rx_count(1, 4)
@@ -476,12 +320,12 @@ async def tx_stream(dut) -> None:
         while i < len(vals):
             room = tb.tx_depth - await tb.rd(TX_OCC)
             if room:
-                await tb.write_burst(vals[i:i + room])
+                await tb.write_burst(vals[i : i + room])
                 i += room
             await Timer(rng.randint(1, 3) * tb.frame_ps, "ps")
 
-    await tb.within(writer(values), 2 * n + 10)
-    await tb.within(sb.wait_done(), n + 10)
+    await tb.within_frames(writer(values), 2 * n + 10)
+    await tb.within_frames(sb.wait_done(), n + 10)
     sb.assert_done()
     # back to back: fill the idle FIFO at once
     await tb.wait_frames_out(n)
@@ -494,8 +338,13 @@ async def tx_stream(dut) -> None:
     assert [f.data for f in frames] == burst and all(f.stop_ok and f.parity_ok for f in frames)
     gaps = [tb.cycles(b.start_ps - a.start_ps) for a, b in zip(frames, frames[1:], strict=False)]
     total = tb.cycles(frames[-1].start_ps - frames[0].start_ps)
-    tb.log.info("back-to-back frames: %d, gaps %g..%g clocks, nominal %g",
-                m, min(gaps), max(gaps), tb.frame_cycles)
+    tb.log.info(
+        "back-to-back frames: %d, gaps %g..%g clocks, nominal %g",
+        m,
+        min(gaps),
+        max(gaps),
+        tb.frame_cycles,
+    )
     assert all(abs(g - tb.frame_cycles) <= 1 for g in gaps), (min(gaps), max(gaps))
     assert abs(total - (m - 1) * tb.frame_cycles) <= 1
     tb.finish()
@@ -520,7 +369,7 @@ async def rx_stream(dut) -> None:
                 got.extend(await tb.read_rx(k))
             await Timer(rng.randint(1, 6) * tb.frame_ps, "ps")
 
-    await tb.within(reader(), n + 20)
+    await tb.within_frames(reader(), n + 20)
     await sending
     assert got == values
     assert await tb.stat() == ST_TX_EMPTY
@@ -554,7 +403,7 @@ async def full_duplex(dut, baud_error: float) -> None:
     from_dut = [rng.getrandbits(tb.data_bits) for _ in range(n)]
     use_ext = tb.fmt.parity is None and tb.data_bits == 8
     if use_ext:
-        model_baud = 1e9 / (bit_ns + 0.25)          # int(1e9 / baud) == bit_ns
+        model_baud = 1e9 / (bit_ns + 0.25)  # int(1e9 / baud) == bit_ns
         source = UartSource(dut.RX, baud=model_baud, bits=tb.data_bits)
         sink = UartSink(dut.TX, baud=model_baud, bits=tb.data_bits)
         await source.write(to_dut)
@@ -568,7 +417,7 @@ async def full_duplex(dut, baud_error: float) -> None:
         while i < n:
             room = tb.tx_depth - await tb.rd(TX_OCC)
             if room:
-                await tb.write_burst(from_dut[i:i + room])
+                await tb.write_burst(from_dut[i : i + room])
                 i += room
             await Timer(rng.randint(1, 4) * tb.frame_ps, "ps")
 
@@ -580,13 +429,15 @@ async def full_duplex(dut, baud_error: float) -> None:
             await Timer(rng.randint(1, 4) * tb.frame_ps, "ps")
 
     w = cocotb.start_soon(writer())
-    await tb.within(reader(), 2 * n + 20)
-    await tb.within(w, n)
+    await tb.within_frames(reader(), 2 * n + 20)
+    await tb.within_frames(w, n)
     if use_ext:
+
         async def _sink_done():
             while sink.count() < n:
                 await Timer(tb.frame_ps, "ps")
-        await tb.within(_sink_done(), n + 10)
+
+        await tb.within_frames(_sink_done(), n + 10)
         out = list(sink.read_nowait())
         assert source.empty()
     else:
@@ -595,7 +446,8 @@ async def full_duplex(dut, baud_error: float) -> None:
         async def _decoded():
             while len(decoder.frames) < n:
                 await Timer(tb.frame_ps, "ps")
-        await tb.within(_decoded(), n + 10)
+
+        await tb.within_frames(_decoded(), n + 10)
         assert all(f.stop_ok and f.parity_ok for f in decoder.frames)
         out = [f.data for f in decoder.frames]
     assert got == to_dut, "RX: bytes from the line model differ"
@@ -630,9 +482,9 @@ async def fifo_boundaries(dut) -> None:
         while (occ := await tb.rd(TX_OCC)) < d:
             await tb.write_burst(new(d - occ))
 
-    await tb.within(fill(), 4 + 4 * d / tb.frame_cycles)
+    await tb.within_frames(fill(), 4 + 4 * d / tb.frame_cycles)
     # right after a start bit nothing is taken for a whole frame: top up, then check
-    await tb.within(tb.line_out.wait_start(_now_ps()), 2)
+    await tb.within_frames(tb.line_out.wait_start(now_ps()), 2)
     assert await tb.rd(TX_OCC) == d - 1
     st = await tb.stat()
     assert not st & ST_TX_FULL and not st & ST_TX_EMPTY, f"STAT 0x{st:02x} at {d - 1} bytes"
@@ -641,7 +493,7 @@ async def fifo_boundaries(dut) -> None:
     st = await tb.stat()
     assert st & ST_TX_FULL and not st & ST_TX_EMPTY, f"STAT 0x{st:02x} at {d} bytes"
     assert await tb.rd(TX_OCC) == d
-    await tb.wr(TX_FIFO, 0xFF)                     # dropped
+    await tb.wr(TX_FIFO, 0xFF)  # dropped
     assert await tb.rd(TX_OCC) == d
     assert await tb.rd(LINE) & LN_TX_DROP
     assert not await tb.rd(LINE) & LN_TX_DROP, "TX_DROP is cleared by reading LINE"
@@ -663,17 +515,17 @@ async def fifo_boundaries(dut) -> None:
         return
     await tb.reset()
     values = [rng.getrandbits(tb.data_bits) for _ in range(d + 1)]
-    await tb.within(tb.line_in.send(values[:d - 1]), d + 2)
+    await tb.within_frames(tb.line_in.send(values[: d - 1]), d + 2)
     await tb.line_in.idle(1)
     assert await tb.rd(RX_OCC) == d - 1
     st = await tb.stat()
     assert st & ST_RX_VALID and not st & ST_RX_FULL, f"STAT 0x{st:02x} at {d - 1} bytes"
-    await tb.line_in.send(values[d - 1:d])
+    await tb.line_in.send(values[d - 1 : d])
     await tb.line_in.idle(1)
     assert await tb.rd(RX_OCC) == d
     st = await tb.stat()
     assert st & ST_RX_FULL and st & ST_RX_VALID and not st & ST_OVERRUN, f"STAT 0x{st:02x}"
-    await tb.line_in.send(values[d:])              # overrun: this byte is lost
+    await tb.line_in.send(values[d:])  # overrun: this byte is lost
     await tb.line_in.idle(1)
     assert await tb.rd(RX_OCC) == d
     st = await tb.stat()
@@ -750,8 +602,9 @@ async def line_errors(dut) -> None:
                 await tb.line_in.send_spiked(value, bit, offset, 0.75 / 16)
             await tb.line_in.idle(1)
             got = await tb.read_rx(await tb.rd(RX_OCC))
-            assert got == [value] * 9, \
+            assert got == [value] * 9, (
                 f"a spike shorter than a sample in bit {bit} changed 0x{value:02x}: {got}"
+            )
             assert await tb.stat() == ST_TX_EMPTY
     tb.finish()
 
@@ -776,12 +629,12 @@ async def error_flags_not_lost(dut) -> None:
         nonlocal seen
         while not sender.done():
             seen += bool(await tb.stat() & ST_FRAME)
-            if rng.random() < 0.5:          # shift the next read by one clock
+            if rng.random() < 0.5:  # shift the next read by one clock
                 await ClockCycles(dut.OPB_Clk, 2)
         seen += bool(await tb.stat() & ST_FRAME)
 
     sender = cocotb.start_soon(send_errors())
-    await tb.within(poll(), 3 * n + 4)
+    await tb.within_frames(poll(), 3 * n + 4)
     tb.log.info("%d framing errors, seen by %d STAT reads", n, seen)
     assert seen == n, f"{n} framing errors, {seen} seen"
     assert await tb.rd(RX_OCC) == 0
@@ -810,7 +663,7 @@ async def ctrl_register(dut) -> None:
     assert [f.data for f in tb.line_out.frames] == [0x11 & m], "TX FIFO reset"
     assert tb.line_out.frames[0].stop_ok, "the frame on the line is finished"
     await tb.write_burst([0x66, 0x77])
-    await tb.wr(CTRL, CR_IE)                       # no reset bit: bytes stay
+    await tb.wr(CTRL, CR_IE)  # no reset bit: bytes stay
     await tb.wait_frames_out(3)
     assert [f.data for f in tb.line_out.frames] == [x & m for x in (0x11, 0x66, 0x77)]
     # RX FIFO reset; errors survive it
@@ -890,7 +743,7 @@ async def interrupts(dut) -> None:
     t_stop = tb.line_in.sent[-1][1]
     assert 0 < irq.pulses[-1] - t_stop < tb.bit_ps, "threshold pulse at the 4th byte"
     assert await pulses_after(rx_and_idle([0x54, 0x55])) == 0, "threshold already met"
-    await tb.read_rx(3)                                      # 3 left: below
+    await tb.read_rx(3)  # 3 left: below
     assert await pulses_after(rx_and_idle([0x56])) == 1, "threshold reached again"
     assert await pulses_after(tb.wr(RX_THR, 8)) == 0, "RX_OCC 4 < 8"
     assert await pulses_after(tb.wr(RX_THR, 2)) == 1, "threshold lowered below RX_OCC"
@@ -927,12 +780,13 @@ async def interrupts(dut) -> None:
 
     latcher = cocotb.start_soon(latch())
     sender = cocotb.start_soon(tb.line_in.send(values, gap_bits=0))
-    await tb.within(handler(), n + 10)
+    await tb.within_frames(handler(), n + 10)
     await sender
     latcher.cancel()
     assert got == values
-    tb.log.info("interrupt-driven receive: %d bytes, %d interrupts", n,
-                len(irq.pulses) - irq_started)
+    tb.log.info(
+        "interrupt-driven receive: %d bytes, %d interrupts", n, len(irq.pulses) - irq_started
+    )
     tb.finish()
 
 
@@ -945,9 +799,9 @@ async def reset_during_frame(dut) -> None:
     tb = TB(dut)
     await tb.reset()
     m = tb.data_mask
-    t0 = _now_ps()
+    t0 = now_ps()
     await tb.write_burst([0x00, 0x12, 0x34])
-    await _until_ps(await tb.within(tb.line_out.wait_start(t0), 2))
+    await until_ps(await tb.within_frames(tb.line_out.wait_start(t0), 2))
     await Timer(int(3.5 * tb.bit_ps), "ps")
     assert int(dut.TX.value) == 0, "the first frame's data bits are 0"
     await FallingEdge(dut.OPB_Clk)
@@ -958,7 +812,7 @@ async def reset_during_frame(dut) -> None:
     await ClockCycles(dut.OPB_Clk, 2)
     await FallingEdge(dut.OPB_Clk)
     dut.OPB_Rst.value = 0
-    t_reset = _now_ps()
+    t_reset = now_ps()
     assert await tb.rd(TX_OCC) == 0 and await tb.stat() == ST_TX_EMPTY
     await Timer(3 * tb.frame_ps, "ps")
     assert not [f for f in tb.line_out.frames if f.start_ps > t_reset], "bytes after reset"
@@ -1028,9 +882,9 @@ async def xuartlite_driver(dut) -> None:
     await tb.reset()
     rng = rng_for(tb)
     mask = tb.data_mask
-    await tb.wr(CTRL, CR_IE)                                  # XUartLite_EnableIntr
-    assert await tb.stat() & ST_IE                            # XUartLite_IsIntrEnabled
-    await tb.wr(CTRL, 0)                                      # XUartLite_DisableIntr
+    await tb.wr(CTRL, CR_IE)  # XUartLite_EnableIntr
+    assert await tb.stat() & ST_IE  # XUartLite_IsIntrEnabled
+    await tb.wr(CTRL, 0)  # XUartLite_DisableIntr
     assert not await tb.stat() & ST_IE
     await tb.line_in.send([0x21, 0x22])
     await tb.write_burst([0x23] * 3)
@@ -1041,19 +895,18 @@ async def xuartlite_driver(dut) -> None:
     await Timer(2 * tb.frame_ps, "ps")
     tb.line_out.clear()
     msg = b"NCU: XUartLite_SendByte through the buffered OPB UART\r\n"
-    slow_line = tb.frame_cycles > 2000          # the real 115200 setting: a few bytes
+    slow_line = tb.frame_cycles > 2000  # the real 115200 setting: a few bytes
     n = min(len(msg), 12 if slow_line else tb.tx_depth + 8)
     msg = msg[:n]
 
     async def send_all():
         return sum([await xuartlite_send_byte(tb, c) for c in msg])
 
-    polls = await tb.within(send_all(), n + 10)
+    polls = await tb.within_frames(send_all(), n + 10)
     await tb.wait_frames_out(n)
     assert bytes(f.data for f in tb.line_out.frames) == bytes(c & mask for c in msg)
     blocked = polls - n
-    tb.log.info("SendByte of %d bytes: %d STAT polls while full (FIFO %d)", n, blocked,
-                tb.tx_depth)
+    tb.log.info("SendByte of %d bytes: %d STAT polls while full (FIFO %d)", n, blocked, tb.tx_depth)
     if n > tb.tx_depth + 1:
         assert blocked > 0, "SendByte never saw TX full"
     values = [rng.getrandbits(tb.data_bits) for _ in range(6 if slow_line else 24)]
@@ -1062,7 +915,7 @@ async def xuartlite_driver(dut) -> None:
     async def recv_all():
         return [await xuartlite_recv_byte(tb) for _ in values]
 
-    got = await tb.within(recv_all(), len(values) + 10)
+    got = await tb.within_frames(recv_all(), len(values) + 10)
     await sending
     assert got == values
     tb.finish()
@@ -1084,21 +937,27 @@ async def nav_record_stall(dut) -> None:
     epochs = 2
     stalls = []
     for _ in range(epochs):
-        t0 = _now_ps()
+        t0 = now_ps()
         payload = [rng.getrandbits(8) for _ in range(record)]
+
         async def send_record(payload=payload) -> int:
             return sum([await xuartlite_send_byte(tb, c, cpu_cycles=6) - 1 for c in payload])
 
-        polls = await tb.within(send_record(), record + 4)
-        busy_ps = _now_ps() - t0
+        polls = await tb.within_frames(send_record(), record + 4)
+        busy_ps = now_ps() - t0
         stalls.append((polls, busy_ps))
-        await _until_ps(t0 + epoch_ps)
+        await until_ps(t0 + epoch_ps)
     await tb.wait_frames_out(epochs * record, 4 * epoch_ps / tb.frame_ps)
     assert all(f.stop_ok for f in tb.line_out.frames)
     stall_frames = max(busy for _, busy in stalls) / tb.frame_ps
-    tb.log.info("record %d bytes, TX FIFO %d: polls while full per epoch %s, "
-                "write time per epoch up to %.2f frame times", record, tb.tx_depth,
-                [p for p, _ in stalls], stall_frames)
+    tb.log.info(
+        "record %d bytes, TX FIFO %d: polls while full per epoch %s, "
+        "write time per epoch up to %.2f frame times",
+        record,
+        tb.tx_depth,
+        [p for p, _ in stalls],
+        stall_frames,
+    )
     if tb.tx_depth >= record:
         assert all(p == 0 for p, _ in stalls), "stalled although the record fits"
     else:
@@ -1122,9 +981,17 @@ async def latency_figures(dut) -> None:
     cfg = f"{tb.clk_freq / 1e6:g} MHz, {tb.baud} baud, {tb.tx_depth}/{tb.rx_depth}"
 
     def rec(name: str, figure: str, value, unit: str, uart_lite="") -> None:
-        figures.record(f"uart_{name}", {"core": CORE, "config": cfg, "figure": figure,
-                                        "value": value, "unit": unit,
-                                        "uart_lite": uart_lite})
+        figures.record(
+            f"uart_{name}",
+            {
+                "core": CORE,
+                "config": cfg,
+                "figure": figure,
+                "value": value,
+                "unit": unit,
+                "uart_lite": uart_lite,
+            },
+        )
 
     # OPB latency, every register, reads and writes
     tb.mon.clear()
@@ -1134,44 +1001,64 @@ async def latency_figures(dut) -> None:
         await tb.wr(off, v)
     lat = {t.latency for t in tb.mon.acknowledged()}
     assert lat == {1}, lat
+
     def span(ts) -> float:
         """Bus cycles from the first select to the last acknowledge, inclusive."""
         return tb.cycles(int(ts[-1].ack_ns * 1000) - int(ts[0].start_ns * 1000)) + 1
 
     k = len(tb.opb.completed)
-    await tb.within(xuartlite_send_byte(tb, 0x55), 1)
+    await tb.within_frames(xuartlite_send_byte(tb, 0x55), 1)
     send_span = span(tb.opb.completed[k:])
     await tb.wait_frames_out(1)
     await tb.line_in.send([0x66])
     await tb.line_in.idle(1)
     k = len(tb.opb.completed)
-    assert await tb.within(xuartlite_recv_byte(tb), 1) == 0x66
+    assert await tb.within_frames(xuartlite_recv_byte(tb), 1) == 0x66
     recv_span = span(tb.opb.completed[k:])
     tb.log.info("SendByte %g bus cycles, RecvByte %g", send_span, recv_span)
     assert send_span == 4 and recv_span == 4
-    rec("opb_read", "OPB read: select to Sl_xferAck (cycles after the first)", 1, "cycles",
-        "3 (opb_uartlite_core: uart_CS_1, uart_CS_2, xfer_Ack)")
+    rec(
+        "opb_read",
+        "OPB read: select to Sl_xferAck (cycles after the first)",
+        1,
+        "cycles",
+        "3 (opb_uartlite_core: uart_CS_1, uart_CS_2, xfer_Ack)",
+    )
     rec("opb_write", "OPB write: select to Sl_xferAck", 1, "cycles", "3")
     rec("opb_transfer", "OPB transfer length (back to back)", 2, "cycles", "4")
-    rec("send_byte", "XUartLite_SendByte, FIFO not full (STAT read + TX write)", send_span,
-        "bus cycles", "8")
-    rec("recv_byte", "XUartLite_RecvByte, data present (STAT read + RX read)", recv_span,
-        "bus cycles", "8")
+    rec(
+        "send_byte",
+        "XUartLite_SendByte, FIFO not full (STAT read + TX write)",
+        send_span,
+        "bus cycles",
+        "8",
+    )
+    rec(
+        "recv_byte",
+        "XUartLite_RecvByte, data present (STAT read + RX read)",
+        recv_span,
+        "bus cycles",
+        "8",
+    )
     # TX write to start bit
     delays = []
     for _ in range(6):
         await Timer(rng.randint(1, 500) * tb.period_ps, "ps")
         t = tb.opb.submit(tb.base + TX_FIFO, rnw=False, data=rng.getrandbits(8))
         await t.done.wait()
-        start = await tb.within(tb.line_out.wait_start(int(t.start_ns * 1000)), 2)
+        start = await tb.within_frames(tb.line_out.wait_start(int(t.start_ns * 1000)), 2)
         # from the edge that stores the byte (the start of the acknowledge clock)
         delays.append(tb.cycles(start - int(t.ack_ns * 1000) + tb.period_ps // 2))
         await tb.wait_frames_out(len(tb.line_out.frames))
     tick = tb.clk_freq / (16 * tb.baud)
     tb.log.info("TX write (storing edge) to start bit: %s clocks", delays)
     assert all(0 < d <= tick + 3 for d in delays), delays
-    rec("tx_start", "TX write (edge that stores the byte) to start-bit edge",
-        f"{min(delays):g}..{max(delays):g}", "cycles")
+    rec(
+        "tx_start",
+        "TX write (edge that stores the byte) to start-bit edge",
+        f"{min(delays):g}..{max(delays):g}",
+        "cycles",
+    )
     # RX stop bit to interrupt
     await tb.wr(CTRL, CR_IE)
     rx_lat = []
@@ -1185,11 +1072,14 @@ async def latency_figures(dut) -> None:
     # vote at sample 9 of the stop bit; sample 0 is the first tick after the start edge
     # has passed the synchroniser (2 clocks + up to one tick); then the FIFO write,
     # head register and interrupt register: 3 clocks; +-1 clock of tick jitter
-    tb.log.info("RX stop-bit start to Interrupt: %s clocks (9 ticks = %g)", rx_lat,
-                9 * tick)
+    tb.log.info("RX stop-bit start to Interrupt: %s clocks (9 ticks = %g)", rx_lat, 9 * tick)
     assert all(9 * tick + 4 <= d <= 10 * tick + 6 for d in rx_lat), rx_lat
-    rec("rx_irq", "RX stop-bit start to Interrupt pulse (vote at sample 9)",
-        f"{min(rx_lat):g}..{max(rx_lat):g}", "cycles")
+    rec(
+        "rx_irq",
+        "RX stop-bit start to Interrupt pulse (vote at sample 9)",
+        f"{min(rx_lat):g}..{max(rx_lat):g}",
+        "cycles",
+    )
     await tb.wr(CTRL, 0)
     # sustained TX throughput
     n = int(os.environ.get("UART_THROUGHPUT_BYTES", "300"))
@@ -1203,11 +1093,11 @@ async def latency_figures(dut) -> None:
             occ = await tb.rd(TX_OCC)
             if occ <= chunk:
                 k = min(tb.tx_depth - occ, n - i)
-                await tb.write_burst(values[i:i + k])
+                await tb.write_burst(values[i : i + k])
                 i += k
             await Timer(chunk // 2 * tb.frame_ps, "ps")
 
-    await tb.within(writer(), n + 10)
+    await tb.within_frames(writer(), n + 10)
     await tb.wait_frames_out(n)
     frames = tb.line_out.frames
     assert [f.data for f in frames] == values and all(f.stop_ok for f in frames)
@@ -1215,51 +1105,104 @@ async def latency_figures(dut) -> None:
     rate = (n - 1) / span_s
     limit = tb.baud / tb.fmt.frame_bits
     gaps = [tb.cycles(b.start_ps - a.start_ps) for a, b in zip(frames, frames[1:], strict=False)]
-    tb.log.info("TX throughput: %d frames, %.3f bytes/s, line limit %.3f (%+.4f%%), "
-                "frame gaps %g..%g clocks", n, rate, limit, 100 * (rate / limit - 1),
-                min(gaps), max(gaps))
+    tb.log.info(
+        "TX throughput: %d frames, %.3f bytes/s, line limit %.3f (%+.4f%%), "
+        "frame gaps %g..%g clocks",
+        n,
+        rate,
+        limit,
+        100 * (rate / limit - 1),
+        min(gaps),
+        max(gaps),
+    )
     assert abs(rate / limit - 1) <= 0.005, "goal: within 0.5% of the line limit"
     # uart_baud_gen's mean rate is exact: only the +-1 clock of the last tick remains
     assert abs(rate / limit - 1) <= 2 / (tb.frame_cycles * (n - 1)), "rate not exact"
     assert max(gaps) <= tb.frame_cycles + 1, "idle time between frames"
-    rec("tx_throughput", f"sustained TX throughput, {n} bytes, FIFO refilled at 1/4",
-        round(rate, 3), "bytes/s", "11574 (27-clock divider, +0.47%)")
-    rec("tx_throughput_error", "TX throughput vs line limit", round(100 * (rate / limit - 1), 4),
-        "%", "+0.47")
+    rec(
+        "tx_throughput",
+        f"sustained TX throughput, {n} bytes, FIFO refilled at 1/4",
+        round(rate, 3),
+        "bytes/s",
+        "11574 (27-clock divider, +0.47%)",
+    )
+    rec(
+        "tx_throughput_error",
+        "TX throughput vs line limit",
+        round(100 * (rate / limit - 1), 4),
+        "%",
+        "+0.47",
+    )
     tb.finish()
 
 
 # ============================================================================ pytest
-FAST = {"C_CLK_FREQ": 50_000_000, "C_BAUDRATE": 781_250}      # 4 clocks per 16x sample
+FAST = {"C_CLK_FREQ": 50_000_000, "C_BAUDRATE": 781_250}  # 4 clocks per 16x sample
 BASE = {"C_BASEADDR": 0x4060_0000, "C_HIGHADDR": 0x4060_FFFF}
 CONFIGS = {
     "lite16": {**BASE, **FAST, "C_TX_FIFO_DEPTH": 16, "C_RX_FIFO_DEPTH": 16},
     # 7O1, the smallest range, a fractional divider: 50e6 / (16 * 720000) = 4.34
-    "deep256": {"C_BASEADDR": 0x7E40_0040, "C_HIGHADDR": 0x7E40_007F,
-                "C_CLK_FREQ": 50_000_000, "C_BAUDRATE": 720_000, "C_DATA_BITS": 7,
-                "C_USE_PARITY": 1, "C_ODD_PARITY": 1,
-                "C_TX_FIFO_DEPTH": 256, "C_RX_FIFO_DEPTH": 256},
-    "deep4096": {**BASE, **FAST, "C_DATA_BITS": 5, "C_USE_PARITY": 1, "C_ODD_PARITY": 0,
-                 "C_TX_FIFO_DEPTH": 4096, "C_RX_FIFO_DEPTH": 4096},
-    "real115200": {**BASE, "C_CLK_FREQ": 50_000_000, "C_BAUDRATE": 115_200,
-                   "C_TX_FIFO_DEPTH": 256, "C_RX_FIFO_DEPTH": 256},
+    "deep256": {
+        "C_BASEADDR": 0x7E40_0040,
+        "C_HIGHADDR": 0x7E40_007F,
+        "C_CLK_FREQ": 50_000_000,
+        "C_BAUDRATE": 720_000,
+        "C_DATA_BITS": 7,
+        "C_USE_PARITY": 1,
+        "C_ODD_PARITY": 1,
+        "C_TX_FIFO_DEPTH": 256,
+        "C_RX_FIFO_DEPTH": 256,
+    },
+    "deep4096": {
+        **BASE,
+        **FAST,
+        "C_DATA_BITS": 5,
+        "C_USE_PARITY": 1,
+        "C_ODD_PARITY": 0,
+        "C_TX_FIFO_DEPTH": 4096,
+        "C_RX_FIFO_DEPTH": 4096,
+    },
+    "real115200": {
+        **BASE,
+        "C_CLK_FREQ": 50_000_000,
+        "C_BAUDRATE": 115_200,
+        "C_TX_FIFO_DEPTH": 256,
+        "C_RX_FIFO_DEPTH": 256,
+    },
 }
-FUNCTIONAL = ["reset_values", "address_decode", "byte_lanes", "tx_stream", "rx_stream",
-              "full_duplex", "fifo_boundaries", "line_errors", "error_flags_not_lost",
-              "ctrl_register", "interrupts",
-              "reset_during_frame", "xuartlite_driver", "nav_record_stall"]
+FUNCTIONAL = [
+    "reset_values",
+    "address_decode",
+    "byte_lanes",
+    "tx_stream",
+    "rx_stream",
+    "full_duplex",
+    "fifo_boundaries",
+    "line_errors",
+    "error_flags_not_lost",
+    "ctrl_register",
+    "interrupts",
+    "reset_during_frame",
+    "xuartlite_driver",
+    "nav_record_stall",
+]
 TESTS = {
     "lite16": FUNCTIONAL,
     "deep256": FUNCTIONAL,
-    "deep4096": ["reset_values", "address_decode", "tx_stream", "rx_stream",
-                 "fifo_boundaries", "line_errors"],
+    "deep4096": [
+        "reset_values",
+        "address_decode",
+        "tx_stream",
+        "rx_stream",
+        "fifo_boundaries",
+        "line_errors",
+    ],
     "real115200": ["reset_values", "xuartlite_driver"],
 }
 
 
 def _run(cfg: str, tests: list[str]) -> None:
-    harness.run(core=CORE, module="test_uart",
-                parameters=CONFIGS[cfg], testcase=tests)
+    harness.run(core=CORE, module="test_uart", parameters=CONFIGS[cfg], testcase=tests)
 
 
 @pytest.mark.parametrize("cfg", list(TESTS), ids=list(TESTS))

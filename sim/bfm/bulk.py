@@ -18,8 +18,9 @@ from pathlib import Path
 
 import cocotb
 import numpy as np
-from cocotb.clock import Clock
-from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge, Timer, with_timeout
+from cocotb.triggers import ClockCycles, FallingEdge, RisingEdge, Timer
+
+from bfm.bench import Bench
 
 #: C_DEPTH of tb_bulk: vectors per load
 DEPTH = 65536
@@ -29,32 +30,28 @@ RESULTS = "bulk_results.hex"
 
 def read_memh(path: str | Path) -> list[int]:
     """The words of a $writememh file (comments and address lines skipped)."""
-    return [int(line.split()[0], 16) for line in Path(path).read_text().splitlines()
-            if line.strip() and not line.lstrip().startswith(("//", "@"))]
+    return [
+        int(line.split()[0], 16)
+        for line in Path(path).read_text().splitlines()
+        if line.strip() and not line.lstrip().startswith(("//", "@"))
+    ]
 
 
-class BulkBench:
+class BulkBench(Bench):
     """Clock, reset and bulk runs of a tb_bulk wrapper. `latency`: clocks from an
     operation's acceptance to its result (every result is checked against it);
     `rate`: clocks per operation at full rate (bounds a run's duration)."""
 
     def __init__(self, dut, latency: int, rate: int = 1, period_ns: float = 10) -> None:
-        self.dut = dut
-        self.log = dut._log
+        super().__init__(dut, dut.clk, round(period_ns * 1000), start_clock=False)
         self.latency = latency
         self.rate = rate
-        self.period_ns = period_ns
         dut.rst.value = 0
         dut.ext_valid.value = 0
         dut.go.value = 0
         dut.count.value = 0
-        self.clock = Clock(dut.clk, period_ns, unit="ns")
         self.clock.start(start_high=False)
         self.free_clock = cocotb.SIM_NAME.lower().startswith("icarus")
-
-    async def within(self, awaitable, cycles: int):
-        """Await with a bound, so a broken DUT fails the test instead of hanging it."""
-        return await with_timeout(awaitable, cycles * self.period_ns, "ns")
 
     async def reset(self, cycles: int = 2) -> None:
         await FallingEdge(self.dut.clk)
@@ -64,8 +61,9 @@ class BulkBench:
         await FallingEdge(self.dut.clk)
         self.dut.rst.value = 0
 
-    async def bulk(self, fields: Sequence[tuple[np.ndarray, int]],
-                   gaps: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+    async def bulk(
+        self, fields: Sequence[tuple[np.ndarray, int]], gaps: np.ndarray | None = None
+    ) -> tuple[np.ndarray, np.ndarray]:
         """Run vectors through the wrapper's memory: vector i is the concatenation of
         fields[k][0][i], each written with fields[k][1] hex digits (most significant
         first), offered after gaps[i] idle clocks (none if gaps is None). Returns
@@ -85,22 +83,24 @@ class BulkBench:
             await FallingEdge(d.clk)
             d.count.value = hi - lo
             if self.free_clock:
-                self.clock.stop()              # clk stays low: free_clk takes over
+                self.clock.stop()  # clk stays low: free_clk takes over
             d.go.value = 1
             bound = int(gaps[lo:hi].sum()) + (hi - lo) * (self.rate + 1) + 100 * self.latency
             await self.within(RisingEdge(d.done), bound + 100)
             d.go.value = 0
             if self.free_clock:
-                await Timer(self.period_ns, unit="ns")   # free_clk ends low within a period
+                await Timer(self.period_ns, unit="ns")  # free_clk ends low within a period
                 self.clock.start(start_high=False)
-            await ClockCycles(d.clk, 2)             # done clears
+            await ClockCycles(d.clk, 2)  # done clears
             w = np.array(read_memh(RESULTS), dtype=np.uint64)
             assert len(w) == hi - lo, f"{len(w)} results for {hi - lo} vectors"
             res[lo:hi] = (w & np.uint64(0xFFFFFFFF)).astype(np.uint32)
             flg[lo:hi] = ((w >> np.uint64(32)) & np.uint64(0x1F)).astype(np.uint8)
             lat = (w >> np.uint64(48)).astype(np.int64)
             wrong = np.flatnonzero(lat != self.latency)
-            assert len(wrong) == 0, (f"{len(wrong)} results not at latency {self.latency}: "
-                                     f"first at vector {lo + wrong[0]}: {lat[wrong[0]]}")
+            assert len(wrong) == 0, (
+                f"{len(wrong)} results not at latency {self.latency}: "
+                f"first at vector {lo + wrong[0]}: {lat[wrong[0]]}"
+            )
             assert int(d.extra.value) == 0, f"{int(d.extra.value)} results without an operation"
         return res, flg
