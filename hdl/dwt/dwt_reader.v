@@ -10,7 +10,7 @@
 // enabled edge; a word leaves its output register two enabled edges after its
 // address); q_inflight: a word for the queue is between the two; w_*: what the RAM's
 // output register holds (a word for the queue, to be thresholded or not, for the dump,
-// for the median); idle. Parameters: the RAM map (docs/design.md §4.2) as tables of 8
+// for the median); idle. Parameters: the RAM map (dwt_db5_pipeline.v) as tables of 8
 // entries indexed by level: C_LENS (L_j), C_DBASES (cD_j), C_ABASES (the approximation
 // of level j, j = 0: the window). Every register advances only when adv = 1.
 
