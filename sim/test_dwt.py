@@ -54,8 +54,14 @@ DRIVE = harness.ROOT / "data" / "drive_0708" / "imu_1934.csv"
 MODE_NAMES = ["soft", "hard", "none", "coefficients"]
 
 # thesis §3.4.5: 3 levels for wx, wy, fz, 5 for fx, fy, wz; the CSV holds ax ay az gx gy gz
-DRIVE_CHANNELS = [("fx [g]", 0, 5), ("fy [g]", 1, 5), ("fz [g]", 2, 3),
-                  ("wx [deg/s]", 3, 3), ("wy [deg/s]", 4, 3), ("wz [deg/s]", 5, 5)]
+DRIVE_CHANNELS = [
+    ("fx [g]", 0, 5),
+    ("fy [g]", 1, 5),
+    ("fz [g]", 2, 3),
+    ("wx [deg/s]", 3, 3),
+    ("wy [deg/s]", 4, 3),
+    ("wz [deg/s]", 5, 5),
+]
 # MicroBlaze C, 75 samples (thesis): (SRAM, cached SRAM, BRAM) cycles
 THESIS_CYCLES = {3: (922_296, 199_075, 147_829), 5: (1_228_636, 273_555, 196_361)}
 
@@ -86,7 +92,8 @@ class TB(KernelBench):
         self.max_levels = harness.param("C_MAX_LEVELS", 5)
         self.d = harness.param("C_DATA_WIDTH", 16)
         self.fmt = wv.fixed_format(
-            self.d, harness.param("C_COEF_FRAC", wv.default_coef_frac(self.d)))
+            self.d, harness.param("C_COEF_FRAC", wv.default_coef_frac(self.d))
+        )
         self.macs = harness.param("C_MACS", 10)
         self.median_style = harness.param("C_MEDIAN_STYLE", 1)
         assert len(dut.in_data) == 32 and len(dut.out_data) == 32
@@ -94,14 +101,22 @@ class TB(KernelBench):
         self.seed = cocotb.RANDOM_SEED
         self.rng = np.random.default_rng(self.seed)
         self.prng = random.Random(self.seed)
-        self.log.info("seed %d: N=%d J<=%d D=%d C=%d MACs=%d median style %d", self.seed,
-                      self.n, self.max_levels, self.d, self.fmt.coef_frac, self.macs,
-                      self.median_style)
+        self.log.info(
+            "seed %d: N=%d J<=%d D=%d C=%d MACs=%d median style %d",
+            self.seed,
+            self.n,
+            self.max_levels,
+            self.d,
+            self.fmt.coef_frac,
+            self.macs,
+            self.median_style,
+        )
         # cycles per frame, unstalled, with a wide margin (the slowest configuration,
         # 1 MAC and the serial median at D = 24, takes about 9,000 for N = 75, J = 5)
         p = 10 // self.macs
-        self.frame_cycles = (12 * p * (self.n + 20) + (self.fmt.median_bits + 4) *
-                             ((self.n + 9) // 2 + 4) * 6 + 1000)
+        self.frame_cycles = (
+            12 * p * (self.n + 20) + (self.fmt.median_bits + 4) * ((self.n + 9) // 2 + 4) * 6 + 1000
+        )
 
     async def reset(self, cycles: int = 3) -> None:
         await super().reset(cycles)
@@ -131,8 +146,14 @@ class TB(KernelBench):
         raise ValueError(kind)
 
     def expected(self, frame: Frame) -> list[tuple[int, int]]:
-        return wv.core_frame(frame.header, frame.samples, data_width=self.d, window=self.n,
-                             coef_frac=self.fmt.coef_frac, max_levels=self.max_levels)
+        return wv.core_frame(
+            frame.header,
+            frame.samples,
+            data_width=self.d,
+            window=self.n,
+            coef_frac=self.fmt.coef_frac,
+            max_levels=self.max_levels,
+        )
 
     async def run_frames(self, frames: list[Frame], *, slow: int = 1) -> list[list[FslWord]]:
         """Send the frames back to back, check every output word against the model (in
@@ -147,7 +168,7 @@ class TB(KernelBench):
             budget = slow * len(frames) * self.frame_cycles
             await self.within(self.source.send(words), budget)
             await self.within(sb.wait_done(), budget)
-            await ClockCycles(self.dut.clk, 20)           # nothing stray may follow
+            await ClockCycles(self.dut.clk, 20)  # nothing stray may follow
         finally:
             self.sink._callbacks.remove(sb.check)
         sb.assert_done()
@@ -170,10 +191,16 @@ class TB(KernelBench):
         if bad:
             return
         data = np.array([signed32(w.data) for w in words[:-1]], dtype=np.float64)
-        ref, bound = wv.error_bound(frame.samples, levels, mode, data_width=self.d,
-                                    coef_frac=self.fmt.coef_frac, window=self.n)
+        ref, bound = wv.error_bound(
+            frame.samples,
+            levels,
+            mode,
+            data_width=self.d,
+            coef_frac=self.fmt.coef_frac,
+            window=self.n,
+        )
         if mode == "coefficients":
-            data = data * 2.0 ** -self.fmt.coef_frac
+            data = data * 2.0**-self.fmt.coef_frac
         err = np.abs(data - ref)
         ratio = float(np.max(err / bound))
         key = (mode, levels)
@@ -181,19 +208,24 @@ class TB(KernelBench):
         bad_idx = np.flatnonzero(err > bound)
         assert bad_idx.size == 0, (
             f"{mode} J={levels}: word {bad_idx[0]} differs from float64 by {err[bad_idx[0]]:.4g}"
-            f" LSB, bound {bound[bad_idx[0]]:.4g}")
+            f" LSB, bound {bound[bad_idx[0]]:.4g}"
+        )
         if mode == "none":
             fs = 2.0 ** (self.d - 1)
-            stats.setdefault("none_sq", []).append(float(np.mean((data - ref) ** 2)) / fs ** 2)
+            stats.setdefault("none_sq", []).append(float(np.mean((data - ref) ** 2)) / fs**2)
 
     def log_float_stats(self, stats: dict) -> None:
         for key in sorted(k for k in stats if isinstance(k, tuple)):
-            self.log.info("float64: %s J=%d worst |error| / bound = %.3f", key[0], key[1],
-                          stats[key])
+            self.log.info(
+                "float64: %s J=%d worst |error| / bound = %.3f", key[0], key[1], stats[key]
+            )
         if "none_sq" in stats:
             rms = float(np.sqrt(np.mean(stats["none_sq"])))
-            self.log.info("mode 2 RMS reconstruction error %.3g of full scale over %d windows",
-                          rms, len(stats["none_sq"]))
+            self.log.info(
+                "mode 2 RMS reconstruction error %.3g of full scale over %d windows",
+                rms,
+                len(stats["none_sq"]),
+            )
             assert rms < 1e-4, f"mode 2 RMS error {rms:.3g} of full scale (goal < 1e-4)"
 
 
@@ -235,10 +267,15 @@ async def against_float64(dut) -> None:
     tb = TB(dut)
     await tb.reset()
     levels_set = sorted({min(3, tb.max_levels), tb.max_levels})
-    frames = [Frame(tb.header(levels, mode, 0x40 + i), tb.window(kind))
-              for i, (mode, levels, kind) in enumerate(
-                  (m, j, k) for m in ("none", "soft", "coefficients", "hard")
-                  for j in levels_set for k in ("uniform", "signal", "extreme"))]
+    frames = [
+        Frame(tb.header(levels, mode, 0x40 + i), tb.window(kind))
+        for i, (mode, levels, kind) in enumerate(
+            (m, j, k)
+            for m in ("none", "soft", "coefficients", "hard")
+            for j in levels_set
+            for k in ("uniform", "signal", "extreme")
+        )
+    ]
     stats: dict = {}
     for frame, words in zip(frames, await tb.run_frames(frames), strict=True):
         tb.check_float(frame, words, stats)
@@ -260,7 +297,7 @@ async def matlab(dut) -> None:
     assert tb.n in (10, 11), "the stored MATLAB db5 results are for N = 10 and 11"
     data_file = Path(pywt.__file__).parent / "tests" / "data" / "dwt_matlabR2012a_result.npz"
     stored = np.load(data_file)
-    rstate = np.random.RandomState(1234)         # the seed of the stored results
+    rstate = np.random.RandomState(1234)  # the seed of the stored results
     x = None
     for name in sum([pywt.wavelist(f) for f in ("db", "sym", "coif", "bior", "rbio")], []):
         w = pywt.Wavelet(name)
@@ -278,16 +315,22 @@ async def matlab(dut) -> None:
     xi = np.round(x * scale).astype(np.int64)
     await tb.reset()
     (words,) = await tb.run_frames([Frame(tb.header(1, "coefficients", 0x3A), xi)])
-    got = np.array([signed32(w.data) for w in words[:-1]]) * 2.0 ** -tb.fmt.coef_frac / scale
+    got = np.array([signed32(w.data) for w in words[:-1]]) * 2.0**-tb.fmt.coef_frac / scale
     assert words[-1].data == 0x3A00 and len(got) == len(ma) + len(md)
-    _, bound = wv.error_bound(xi, 1, "coefficients", data_width=tb.d, window=tb.n,
-                              coef_frac=tb.fmt.coef_frac)
+    _, bound = wv.error_bound(
+        xi, 1, "coefficients", data_width=tb.d, window=tb.n, coef_frac=tb.fmt.coef_frac
+    )
     hq, gq, h, g = wv._quantized_matrices(tb.n)
     quant = np.abs(np.concatenate([h, g])) @ np.abs(xi - x * scale)
     bound = (bound + quant) / scale + 1e-9
     err = np.abs(got - np.concatenate([ma, md]))
-    tb.log.info("MATLAB N=%d: max |error| %.3g (bound %.3g), worst ratio %.3f", tb.n,
-                err.max(), bound.max(), np.max(err / bound))
+    tb.log.info(
+        "MATLAB N=%d: max |error| %.3g (bound %.3g), worst ratio %.3f",
+        tb.n,
+        err.max(),
+        bound.max(),
+        np.max(err / bound),
+    )
     worst = int(np.argmax(err / bound))
     assert np.all(err <= bound), f"MATLAB: word {worst} error {err[worst]:.3g} > {bound[worst]:.3g}"
 
@@ -309,8 +352,9 @@ async def real_drive(dut) -> None:
         scale = 2.0 ** (tb.d - 1) / np.max(np.abs(x))
         for k in range(2):
             start = tb.prng.randrange(0, len(x) - tb.n)
-            xi = np.clip(np.round(x[start:start + tb.n] * scale), tb.fmt.sample_min,
-                         tb.fmt.sample_max).astype(np.int64)
+            xi = np.clip(
+                np.round(x[start : start + tb.n] * scale), tb.fmt.sample_min, tb.fmt.sample_max
+            ).astype(np.int64)
             mode = "soft" if k == 0 else ("hard" if col % 2 else "coefficients")
             frames.append(Frame(tb.header(min(levels, tb.max_levels), mode, 0x80 + col), xi))
             tb.log.info("drive %s: samples %d..%d, %s", name, start, start + tb.n - 1, mode)
@@ -321,8 +365,9 @@ async def real_drive(dut) -> None:
 
 
 @cocotb.test()
-@cocotb.parametrize(flow=[("random30", "none"), ("none", "random70"), ("bursty", "bursty"),
-                          ("random70", "every4")])
+@cocotb.parametrize(
+    flow=[("random30", "none"), ("none", "random70"), ("bursty", "bursty"), ("random70", "every4")]
+)
 async def flow_control(dut, flow: tuple[str, str]) -> None:
     """Idle on the input and back-pressure on the output: the same words in the same
     order, nothing written into a full link; back-pressure must actually stall the core
@@ -342,10 +387,12 @@ async def flow_control(dut, flow: tuple[str, str]) -> None:
                 return
 
     watcher = cocotb.start_soon(watch_full())
-    frames = [Frame(tb.header(tb.max_levels, "soft", 1), tb.window("signal")),
-              Frame(tb.header(1, "coefficients", 2), tb.window("uniform")),
-              Frame(tb.header(min(2, tb.max_levels), "hard", 3), tb.window("signal")),
-              Frame(tb.header(tb.max_levels, "none", 4), tb.window("uniform"))]
+    frames = [
+        Frame(tb.header(tb.max_levels, "soft", 1), tb.window("signal")),
+        Frame(tb.header(1, "coefficients", 2), tb.window("uniform")),
+        Frame(tb.header(min(2, tb.max_levels), "hard", 3), tb.window("signal")),
+        Frame(tb.header(tb.max_levels, "none", 4), tb.window("uniform")),
+    ]
     await tb.run_frames(frames, slow=6)
     watcher.cancel()
     if backpressure != "none":
@@ -359,14 +406,25 @@ async def bad_headers(dut) -> None:
     around them are unaffected. Data words outside a frame are dropped."""
     tb = TB(dut)
     await tb.reset()
-    bad = [0x0100 | 0, 0x0210 | (tb.max_levels + 1), 0x0320 | 7, 0x0408 | 1, 0x0540 | 2,
-           0x0680 | 1, 0x07F3]
+    bad = [
+        0x0100 | 0,
+        0x0210 | (tb.max_levels + 1),
+        0x0320 | 7,
+        0x0408 | 1,
+        0x0540 | 2,
+        0x0680 | 1,
+        0x07F3,
+    ]
     frames = []
     for i, h in enumerate(bad):
         frames.append(Frame(h, tb.window("uniform")))
         if i % 2:
-            frames.append(Frame(tb.header(1 + i % tb.max_levels, MODE_NAMES[i % 4], 0xE0 + i),
-                                tb.window("signal")))
+            frames.append(
+                Frame(
+                    tb.header(1 + i % tb.max_levels, MODE_NAMES[i % 4], 0xE0 + i),
+                    tb.window("signal"),
+                )
+            )
     for f in frames[:2]:
         assert wv.decode_header(f.header, tb.max_levels)[3]
     # stray data words before the first header are consumed and dropped
@@ -384,12 +442,16 @@ async def truncated_frame(dut) -> None:
     next frame, which comes out complete."""
     tb = TB(dut)
     await tb.reset()
-    for cut, header in ((0, tb.header(1, "soft", 0x51)), (tb.n - 1, tb.header(2, "none", 0x52)),
-                        (tb.prng.randrange(1, tb.n - 1), tb.header(1, "coefficients", 0x53)),
-                        (3, 0x5400)):
+    for cut, header in (
+        (0, tb.header(1, "soft", 0x51)),
+        (tb.n - 1, tb.header(2, "none", 0x52)),
+        (tb.prng.randrange(1, tb.n - 1), tb.header(1, "coefficients", 0x53)),
+        (3, 0x5400),
+    ):
         part = tb.window("uniform")[:cut]
-        nxt = Frame(tb.header(1 + cut % tb.max_levels, "soft", 0x60 + cut % 16),
-                    tb.window("signal"))
+        nxt = Frame(
+            tb.header(1 + cut % tb.max_levels, "soft", 0x60 + cut % 16), tb.window("signal")
+        )
         sb = Scoreboard("truncated", tb.log, fmt=fmt_word)
         status = (header & 0xFF00) | wv.STATUS_TRUNCATED
         if wv.decode_header(header, tb.max_levels)[3]:
@@ -397,8 +459,10 @@ async def truncated_frame(dut) -> None:
         sb.expect((status, 1))
         sb.expect_many(tb.expected(nxt))
         tb.sink.add_callback(sb.check)
-        await tb.within(tb.source.send([(header, 1)] + [(int(v) & 0xFFFFFFFF, 0) for v in part]
-                                    + nxt.words()), 2 * tb.frame_cycles)
+        await tb.within(
+            tb.source.send([(header, 1)] + [(int(v) & 0xFFFFFFFF, 0) for v in part] + nxt.words()),
+            2 * tb.frame_cycles,
+        )
         await tb.within(sb.wait_done(), 2 * tb.frame_cycles)
         await ClockCycles(dut.clk, 20)
         tb.sink._callbacks.remove(sb.check)
@@ -433,8 +497,9 @@ async def reset_midframe(dut) -> None:
         tb.sink.enabled = True
         await ClockCycles(dut.clk, 30)
         assert not tb.sink.drain(), f"words came out after a reset during {phase}"
-        fresh = Frame(tb.header(1 + tb.prng.randrange(tb.max_levels), "hard", 0x72),
-                      tb.window("signal"))
+        fresh = Frame(
+            tb.header(1 + tb.prng.randrange(tb.max_levels), "hard", 0x72), tb.window("signal")
+        )
         await tb.run_frames([fresh])
         tb.log.info("reset during %s: ok", phase)
 
@@ -459,8 +524,7 @@ async def saturation(dut) -> None:
         sq = np.where((t // period) % 2 == 0, tb.fmt.sample_max, tb.fmt.sample_min)
         noise = tb.rng.integers(-(1 << (tb.d - 6)), 1 << (tb.d - 6), tb.n)
         y = np.clip(sq + noise * (attempt % 2), tb.fmt.sample_min, tb.fmt.sample_max)
-        over_out = Frame(tb.header(1 + attempt % tb.max_levels, MODE_NAMES[attempt % 2],
-                                   0x92), y)
+        over_out = Frame(tb.header(1 + attempt % tb.max_levels, MODE_NAMES[attempt % 2], 0x92), y)
         if tb.expected(over_out)[-1][0] & wv.STATUS_SATURATION:
             break
     else:
@@ -495,8 +559,10 @@ async def threshold_ties(dut) -> None:
                 break
         else:
             raise AssertionError(f"no window with a threshold tie at {levels} levels")
-        frames += [Frame(tb.header(levels, "hard", 0xA0 + levels), x),
-                   Frame(tb.header(levels, "soft", 0xB0 + levels), x)]
+        frames += [
+            Frame(tb.header(levels, "hard", 0xA0 + levels), x),
+            Frame(tb.header(levels, "soft", 0xB0 + levels), x),
+        ]
     await tb.run_frames(frames)
 
 
@@ -540,16 +606,32 @@ async def latency(dut) -> None:
         compute = int(round((events["w"][0] - events["r"][-1]) / PERIOD_NS))
         results[(mode, levels)] = cycles
         ref = THESIS_CYCLES.get(levels)
-        tb.log.info("N=%d %s J=%d: %d cycles header->status, %d last sample->first word",
-                    tb.n, mode, levels, cycles, compute)
+        tb.log.info(
+            "N=%d %s J=%d: %d cycles header->status, %d last sample->first word",
+            tb.n,
+            mode,
+            levels,
+            cycles,
+            compute,
+        )
         style = "parallel" if tb.median_style else "serial"
         figures.record(
             f"dwt_n{tb.n}_d{tb.d}_m{tb.macs}_{style}_{mode}_j{levels}",
-            {"core": "dwt_db5_pipeline", "C_WINDOW": tb.n, "C_DATA_WIDTH": tb.d,
-             "C_MACS": tb.macs, "median": style, "mode": mode, "levels": levels,
-             "cycles": cycles, "cycles_after_input": compute,
-             "speedup_vs_thesis_bram": round(ref[2] / cycles, 1) if ref and mode == "soft"
-             else None})
+            {
+                "core": "dwt_db5_pipeline",
+                "C_WINDOW": tb.n,
+                "C_DATA_WIDTH": tb.d,
+                "C_MACS": tb.macs,
+                "median": style,
+                "mode": mode,
+                "levels": levels,
+                "cycles": cycles,
+                "cycles_after_input": compute,
+                "speedup_vs_thesis_bram": round(ref[2] / cycles, 1)
+                if ref and mode == "soft"
+                else None,
+            },
+        )
     fastest = tb.macs == 10 and tb.median_style == 1 and tb.n == 75
     if fastest:
         assert results[("soft", 5)] <= 1000, f"{results[('soft', 5)]} cycles > 1,000"
@@ -558,28 +640,53 @@ async def latency(dut) -> None:
 
 # ============================================================================ pytest
 def _cfg(n: int, d: int, macs: int, style: int, levels: int = 5, **extra) -> dict:
-    return {"C_WINDOW": n, "C_MAX_LEVELS": levels, "C_DATA_WIDTH": d, "C_MACS": macs,
-            "C_MEDIAN_STYLE": style, **extra}
+    return {
+        "C_WINDOW": n,
+        "C_MAX_LEVELS": levels,
+        "C_DATA_WIDTH": d,
+        "C_MACS": macs,
+        "C_MEDIAN_STYLE": style,
+        **extra,
+    }
 
 
-FULL = ["bit_exact", "against_float64", "real_drive", "flow_control", "bad_headers",
-        "truncated_frame", "reset_midframe", "saturation", "threshold_ties"]
+FULL = [
+    "bit_exact",
+    "against_float64",
+    "real_drive",
+    "flow_control",
+    "bad_headers",
+    "truncated_frame",
+    "reset_midframe",
+    "saturation",
+    "threshold_ties",
+]
 # Each MAC count and each median style with both sample widths, pairwise: (D, MACs)
 # 16/10, 24/1, 16/2, 24/5; (D, median) all four; C_COEF_FRAC default (6 = no rounding at
 # D = 16; 3 at D = 24) and 2 at D = 16.
 CONFIGS = [
     pytest.param(_cfg(75, 16, 10, 1), FULL, id="n75-d16-m10-par"),
-    pytest.param(_cfg(75, 24, 1, 0), ["bit_exact", "real_drive", "flow_control",
-                                      "bad_headers", "saturation", "threshold_ties"],
-                 id="n75-d24-m1-ser"),
-    pytest.param(_cfg(75, 16, 2, 0, C_COEF_FRAC=2), ["bit_exact", "against_float64",
-                                                    "truncated_frame", "reset_midframe"],
-                 id="n75-d16-m2-ser-c2"),
-    pytest.param(_cfg(75, 24, 5, 1), ["bit_exact", "against_float64", "flow_control",
-                                      "reset_midframe", "real_drive"], id="n75-d24-m5-par"),
+    pytest.param(
+        _cfg(75, 24, 1, 0),
+        ["bit_exact", "real_drive", "flow_control", "bad_headers", "saturation", "threshold_ties"],
+        id="n75-d24-m1-ser",
+    ),
+    pytest.param(
+        _cfg(75, 16, 2, 0, C_COEF_FRAC=2),
+        ["bit_exact", "against_float64", "truncated_frame", "reset_midframe"],
+        id="n75-d16-m2-ser-c2",
+    ),
+    pytest.param(
+        _cfg(75, 24, 5, 1),
+        ["bit_exact", "against_float64", "flow_control", "reset_midframe", "real_drive"],
+        id="n75-d24-m5-par",
+    ),
     pytest.param(_cfg(10, 16, 10, 1), ["matlab", "bit_exact", "bad_headers"], id="n10-d16-m10-par"),
-    pytest.param(_cfg(11, 24, 5, 0, levels=3), ["matlab", "bit_exact", "bad_headers",
-                                                "truncated_frame"], id="n11-d24-m5-ser-j3"),
+    pytest.param(
+        _cfg(11, 24, 5, 0, levels=3),
+        ["matlab", "bit_exact", "bad_headers", "truncated_frame"],
+        id="n11-d24-m5-ser-j3",
+    ),
 ]
 # the four benches' configurations plus the two area-study ones they do not cover
 LATENCY_CONFIGS = [p for p in CONFIGS if p.values[0]["C_WINDOW"] == 75] + [
@@ -589,8 +696,7 @@ LATENCY_CONFIGS = [p for p in CONFIGS if p.values[0]["C_WINDOW"] == 75] + [
 
 
 def _run(cfg: dict, tests: list[str] | str) -> None:
-    harness.run(core="dwt_db5_pipeline", module="test_dwt", parameters=cfg,
-                testcase=tests)
+    harness.run(core="dwt_db5_pipeline", module="test_dwt", parameters=cfg, testcase=tests)
 
 
 @pytest.mark.parametrize("cfg, tests", CONFIGS)
