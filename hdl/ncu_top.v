@@ -47,6 +47,10 @@ module ncu_top #(
     parameter integer C_MATINV_DIV_LATENCY   = 16,
     // matinv6x6: matrix memories, 0 automatic, 1 block RAM, 2 LUT RAM
     parameter integer C_MATINV_MEM_STYLE     = 1,
+    // matinv6x6: register the memory read word (1) or not (0)
+    parameter integer C_MATINV_READ_REG      = 1,
+    // matinv6x6: register the multiplier operands (1) or not (0)
+    parameter integer C_MATINV_OPERAND_REG   = 1,
     // dwt_db5_pipeline: samples per frame (10..1024)
     parameter integer C_DWT_WINDOW           = 75,
     // dwt_db5_pipeline: deepest decomposition (1..5)
@@ -175,7 +179,9 @@ module ncu_top #(
         .C_RECIP          (C_MATINV_RECIP),
         .C_DIV_RADIX_BITS (C_MATINV_DIV_RADIX_BITS),
         .C_DIV_LATENCY    (C_MATINV_DIV_LATENCY),
-        .C_MEM_STYLE      (C_MATINV_MEM_STYLE)
+        .C_MEM_STYLE      (C_MATINV_MEM_STYLE),
+        .C_READ_REG       (C_MATINV_READ_REG),
+        .C_OPERAND_REG    (C_MATINV_OPERAND_REG)
     ) u_matinv (
         .FSL_Clk       (Clk),
         .FSL_Rst       (mi_rst),

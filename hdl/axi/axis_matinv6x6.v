@@ -28,7 +28,11 @@ module axis_matinv6x6 #(
     // matinv6x6: reciprocal latency
     parameter integer C_DIV_LATENCY    = 16,
     // matinv6x6: 0 automatic, 1 block RAM, 2 LUT RAM
-    parameter integer C_MEM_STYLE      = 1
+    parameter integer C_MEM_STYLE      = 1,
+    // matinv6x6: register the memory read word (1) or not (0)
+    parameter integer C_READ_REG       = 1,
+    // matinv6x6: register the multiplier operands (1) or not (0)
+    parameter integer C_OPERAND_REG    = 1
 ) (
     input  wire        aclk,
     input  wire        aresetn,
@@ -87,7 +91,9 @@ module axis_matinv6x6 #(
         .C_RECIP          (C_RECIP),
         .C_DIV_RADIX_BITS (C_DIV_RADIX_BITS),
         .C_DIV_LATENCY    (C_DIV_LATENCY),
-        .C_MEM_STYLE      (C_MEM_STYLE)
+        .C_MEM_STYLE      (C_MEM_STYLE),
+        .C_READ_REG       (C_READ_REG),
+        .C_OPERAND_REG    (C_OPERAND_REG)
     ) u_core (
         .FSL_Clk       (aclk),
         .FSL_Rst       (rst),
