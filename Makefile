@@ -32,8 +32,12 @@ $(STAMP): requirements.txt pyproject.toml tools/setup.sh
 	bash tools/setup.sh $(VENV) $(PYTHON)
 	@touch $@
 
+# the whole suite: lint, every bench and software test, then the formal proofs (about
+# 40 s on an idle 2-core machine)
 sim: lint
 	$(PYTEST) -n $(JOBS) $(ARGS)
+	$(FORMAL_PROOFS)
+	$(FORMAL_MUTATIONS)
 
 lint: setup
 	bash tools/lint.sh
@@ -43,9 +47,11 @@ test: setup
 
 # Formal proofs (formal/*.sby: k-induction + cover, 2 at a time), then the mutation test
 # that each proof catches its injected bug (formal/test_formal.py)
+FORMAL_PROOFS    = $(VENV)/bin/python tools/formal.py
+FORMAL_MUTATIONS = FORMAL_UNPATCHED_PASSED=1 $(PYTEST) -n 2 -m formal formal/test_formal.py
 formal: setup
-	$(VENV)/bin/python tools/formal.py $(ARGS)
-	FORMAL_UNPATCHED_PASSED=1 $(PYTEST) -n 2 -m formal formal/test_formal.py
+	$(FORMAL_PROOFS) $(ARGS)
+	$(FORMAL_MUTATIONS)
 
 # The main job: navigation on the built-in simulated drive (thesis setting: Kingston,
 # 75 Hz tactical IMU, 10 s aided then a 20 s GNSS outage); figures + summary in out/nav/
