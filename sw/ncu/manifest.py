@@ -19,7 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml  # type: ignore[import-untyped]  # no types-PyYAML in requirements.txt
+import yaml
 
 from ncu.cli import UserError
 from ncu.paths import repo_root

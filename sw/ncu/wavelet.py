@@ -58,7 +58,7 @@ from typing import Any
 
 import numpy as np
 import numpy.typing as npt
-import pywt  # type: ignore[import-untyped]  # PyWavelets ships no type information
+import pywt
 from numpy.typing import NDArray
 
 #: integer sample words of one frame: a list or an integer array
