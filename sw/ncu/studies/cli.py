@@ -52,6 +52,7 @@ def _timing(args: argparse.Namespace) -> int:
             cfg,
             use_cache=not args.no_cache,
             jobs=args.jobs,
+            seeds=tuple(args.seeds),
             log=lambda s: print(s, file=sys.stderr, flush=True),
         )
         results.append(r)
@@ -69,6 +70,12 @@ def _report(args: argparse.Namespace) -> int:
     from ncu.studies import report
 
     return report.main(args)
+
+
+def timing_seeds() -> tuple[int, ...]:
+    from ncu.studies.timing import SEEDS
+
+    return SEEDS
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -94,6 +101,13 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         default=1,
         choices=[1, 2],
         help="seeds placed and routed at once (default 1)",
+    )
+    p.add_argument(
+        "--seeds",
+        type=int,
+        nargs="+",
+        default=list(timing_seeds()),
+        help="placer seeds (default 1 2 3; the report uses only results over the default)",
     )
     p.set_defaults(func=_timing)
 

@@ -295,16 +295,19 @@ def place_and_route(netlist: Path, seed: int, work: Path) -> dict:
     return {"seed": seed, **parse_report(json.loads(report.read_text()))}
 
 
-def cache_path(cfg: AreaConfig) -> Path:
-    return build_dir() / "timing" / f"{re.sub(r'[^A-Za-z0-9_.-]+', '_', cfg.name)}.json"
+def cache_path(cfg: AreaConfig, seeds: tuple[int, ...] = SEEDS) -> Path:
+    stem = re.sub(r"[^A-Za-z0-9_.-]+", "_", cfg.name)
+    if seeds != SEEDS:
+        stem += "-seeds_" + "_".join(map(str, seeds))
+    return build_dir() / "timing" / f"{stem}.json"
 
 
-def cached(cfg: AreaConfig) -> dict | None:
-    """The cached result of `cfg` if it is up to date, else None."""
-    path = cache_path(cfg)
+def cached(cfg: AreaConfig, seeds: tuple[int, ...] = SEEDS) -> dict | None:
+    """The cached result of `cfg` over `seeds` if it is up to date, else None."""
+    path = cache_path(cfg, seeds)
     if path.exists():
         data = json.loads(path.read_text())
-        if data.get("fingerprint") == fingerprint(cfg):
+        if data.get("fingerprint") == fingerprint(cfg, seeds):
             return data
     return None
 
@@ -314,19 +317,22 @@ def measure(
     *,
     use_cache: bool = True,
     jobs: int = 1,
+    seeds: tuple[int, ...] = SEEDS,
     log: Callable[[str], None] | None = None,
 ) -> dict:
-    """Synthesis and place and route of one configuration over SEEDS (cached), `jobs`
-    seeds at a time (at most MAX_JOBS: the machines have two cores)."""
-    if use_cache and (hit := cached(cfg)) is not None:
+    """Synthesis and place and route of one configuration over `seeds` (cached), `jobs`
+    seeds at a time (at most MAX_JOBS: the machines have two cores). Fewer seeds than
+    SEEDS give a quick figure while iterating; it is cached apart and the report ignores
+    it (the report's figures are the median of SEEDS)."""
+    if use_cache and (hit := cached(cfg, seeds)) is not None:
         return hit
-    fp = fingerprint(cfg)  # of the sources as copied now (they may change meanwhile)
+    fp = fingerprint(cfg, seeds)  # of the sources as copied now (they may change meanwhile)
     with tempfile.TemporaryDirectory(prefix="ncu-timing-") as tmp:
         work = Path(tmp)
         netlist, _ = synthesize(cfg, work)
         cells = count_cells(json.loads(netlist.read_text()), WRAP_TOP)
         with ThreadPoolExecutor(max_workers=max(1, min(jobs, MAX_JOBS))) as pool:
-            runs = list(pool.map(lambda seed: place_and_route(netlist, seed, work), SEEDS))
+            runs = list(pool.map(lambda seed: place_and_route(netlist, seed, work), seeds))
         if log is not None:
             log("    seeds: " + ", ".join(f"{r['seed']}: {r['fmax_mhz']:.1f} MHz" for r in runs))
     result = {
@@ -342,7 +348,7 @@ def measure(
         **summarise(runs),
         "runs": runs,
     }
-    path = cache_path(cfg)
+    path = cache_path(cfg, seeds)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(result, indent=1, sort_keys=True))
     return result
