@@ -30,17 +30,18 @@ module matinv6x6 #(
     // multiply-subtract lanes: columns of a row operation done per clock (1, 2, 3 or 6)
     parameter integer C_LANES = 1,
     // fp32_mul pipeline depth (clocks), passed to the core (which checks it)
-    parameter integer C_MUL_LATENCY = 4,
+    parameter integer C_MUL_LATENCY = 7,
     // fp32_addsub pipeline depth (clocks), passed to the core (which checks it)
-    parameter integer C_ADD_LATENCY = 5,
+    parameter integer C_ADD_LATENCY = 6,
     // reciprocal unit: 1 fp32_recip (1/x only, a third of fp32_div's area), 0 the
     // general fp32_div of hdl/fp with a = 1.0; both are correctly rounded (same bits)
     parameter integer C_RECIP = 1,
     // its quotient bits per clock (1, 2 or 4), passed to it
     parameter integer C_DIV_RADIX_BITS = 2,
     // its latency (clocks from acceptance to result), passed to it (which checks it:
-    // fp32_recip 29 / 16 / 9, fp32_div 28|29 / 15|16 / 9|10 for 1 / 2 / 4 bits)
-    parameter integer C_DIV_LATENCY = 16,
+    // fp32_recip iterations + 2 or + 3 (29|30 / 16|17 / 9|10 for 1 / 2 / 4 bits),
+    // fp32_div iterations + 2 .. + 5 (28..31 / 15..18 / 9..12))
+    parameter integer C_DIV_LATENCY = 17,
     // matrix memories (2 x C_LANES banks of 6 x 6 / C_LANES words), ram_sdp's
     // C_MEM_STYLE: 0 automatic (by bank depth), 1 block RAM, 2 LUT (distributed) RAM
     parameter integer C_MEM_STYLE = 1,

@@ -36,15 +36,15 @@ module ncu_top #(
     // matinv6x6: multiply-subtract lanes (1, 2, 3 or 6)
     parameter integer C_MATINV_LANES         = 1,
     // matinv6x6: multiplier pipeline depth
-    parameter integer C_MATINV_MUL_LATENCY   = 4,
+    parameter integer C_MATINV_MUL_LATENCY   = 7,
     // matinv6x6: adder pipeline depth
-    parameter integer C_MATINV_ADD_LATENCY   = 5,
+    parameter integer C_MATINV_ADD_LATENCY   = 6,
     // matinv6x6: 1 fp32_recip, 0 fp32_div
     parameter integer C_MATINV_RECIP         = 1,
     // matinv6x6: reciprocal bits per clock (1, 2 or 4)
     parameter integer C_MATINV_DIV_RADIX_BITS = 2,
     // matinv6x6: reciprocal latency (must match the radix, see matinv6x6)
-    parameter integer C_MATINV_DIV_LATENCY   = 16,
+    parameter integer C_MATINV_DIV_LATENCY   = 17,
     // matinv6x6: matrix memories, 0 automatic, 1 block RAM, 2 LUT RAM
     parameter integer C_MATINV_MEM_STYLE     = 1,
     // matinv6x6: register the memory read word (1) or not (0)

@@ -622,7 +622,15 @@ async def latency(dut) -> None:
         },
     )
     if cfg["C_PIVOT"] == 0 and cfg["C_LANES"] >= 2:
-        assert one["cycles"] <= 250, f"{one['cycles']} cycles: goal is at most 250"
+        # the goal of 250 cycles was set at multiply 4, add 5, reciprocal 16 clocks; each
+        # of the six steps' chains (reciprocal -> scale -> elim -> next pivot) holds the
+        # reciprocal once and the multiplier twice and the adder once, so the goal grows
+        # by what they add
+        extra = (
+            cfg["C_DIV_LATENCY"] - 16 + 2 * (cfg["C_MUL_LATENCY"] - 4) + cfg["C_ADD_LATENCY"] - 5
+        )
+        goal = 250 + 6 * max(extra, 0)
+        assert one["cycles"] <= goal, f"{one['cycles']} cycles: goal is at most {goal}"
 
 
 # ============================================================================ reciprocal

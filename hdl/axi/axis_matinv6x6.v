@@ -18,15 +18,15 @@ module axis_matinv6x6 #(
     // matinv6x6: multiply-subtract lanes (1, 2, 3 or 6)
     parameter integer C_LANES          = 1,
     // matinv6x6: fp32_mul pipeline depth
-    parameter integer C_MUL_LATENCY    = 4,
+    parameter integer C_MUL_LATENCY    = 7,
     // matinv6x6: fp32_addsub pipeline depth
-    parameter integer C_ADD_LATENCY    = 5,
+    parameter integer C_ADD_LATENCY    = 6,
     // matinv6x6: 1 fp32_recip, 0 fp32_div
     parameter integer C_RECIP          = 1,
     // matinv6x6: quotient bits per clock (1, 2 or 4)
     parameter integer C_DIV_RADIX_BITS = 2,
     // matinv6x6: reciprocal latency
-    parameter integer C_DIV_LATENCY    = 16,
+    parameter integer C_DIV_LATENCY    = 17,
     // matinv6x6: 0 automatic, 1 block RAM, 2 LUT RAM
     parameter integer C_MEM_STYLE      = 1,
     // matinv6x6: register the memory read word (1) or not (0)

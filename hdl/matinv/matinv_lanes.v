@@ -2,8 +2,8 @@
 // operand stage, with the tags that travel beside them (docs/design.md §4.1).
 //
 // Stage 1 is the clock after an issue: the memory words of the issued group arrive
-// (C_READ_REG = 1 registers them once more). The operand stage then forms, per lane
-// holding column j of row r in step c:
+// (C_READ_REG = 1 registers both memories' words once more). The operand stage then
+// forms, per lane holding column j of row r in step c:
 //   scale  m[c][j] * pivinv, then (-0) + product     (column c itself: 1.0 * pivinv)
 //   elim   m[r][j] - m[c][j] * dum                   (column c itself: 0 - ...)
 //   score  |m[p][c]| * q_p on lane 0 (pivot search), not added
@@ -32,9 +32,9 @@ module matinv_lanes #(
     // multiply-subtract lanes (1, 2, 3 or 6)
     parameter integer C_LANES       = 1,
     // fp32_mul pipeline depth (clocks)
-    parameter integer C_MUL_LATENCY = 4,
+    parameter integer C_MUL_LATENCY = 7,
     // fp32_addsub pipeline depth (clocks)
-    parameter integer C_ADD_LATENCY = 5,
+    parameter integer C_ADD_LATENCY = 6,
     // 1: a scale may take its reciprocal as it leaves the divider
     parameter integer C_BYPASS      = 0,
     // 1: register the memory words before the operand selection
@@ -177,12 +177,11 @@ module matinv_lanes #(
         sc_b_q     <= sc_b_d;
     end
 
-    // the memory read by step s1_step (memory s1_step[0])
-    wire [32*L-1:0] s1_rd = s1_step_q[0] ? rd1 : rd0;
-
     // ================================================================ operand stage
-    // C_READ_REG clocks after stage 1 (the read register): the operands are formed
-    localparam integer OPW = 2 + 3 + GW + 3 + 1 + 1 + 3 + 32 + 32 + 32 * L;
+    // C_READ_REG clocks after stage 1 (the read register, on both memories' words, so
+    // that nothing lies between the memory and the register): the operands are formed
+    // from the memory read by step op_step (memory op_step[0])
+    localparam integer OPW = 2 + 3 + GW + 3 + 1 + 1 + 3 + 32 + 32 + 64 * L;
 
     wire          op_valid;
     wire [1:0]    op_kind;
@@ -194,16 +193,19 @@ module matinv_lanes #(
     wire [2:0]    op_pos;
     wire [31:0]   op_sc_a;
     wire [31:0]   op_sc_b;
-    wire [32*L-1:0] op_rd;
+    wire [32*L-1:0] op_rd0;
+    wire [32*L-1:0] op_rd1;
 
     delay_line #(.C_WIDTH(1), .C_DELAY(R), .C_RESET(1)) u_rd_valid (
         .clk(clk), .rst(rst || kill), .in_d(s1_valid_q), .out_q(op_valid));
     delay_line #(.C_WIDTH(OPW), .C_DELAY(R)) u_rd_reg (
         .clk(clk), .rst(rst),
         .in_d({s1_kind_q, s1_phys_q, s1_grp_q, s1_step_q, s1_last_q, s1_first_q, s1_pos_q,
-               sc_a_q, sc_b_q, s1_rd}),
+               sc_a_q, sc_b_q, rd1, rd0}),
         .out_q({op_kind, op_phys, op_grp, op_step, op_last, op_first, op_pos,
-                op_sc_a, op_sc_b, op_rd}));
+                op_sc_a, op_sc_b, op_rd1, op_rd0}));
+
+    wire [32*L-1:0] op_rd = op_step[0] ? op_rd1 : op_rd0;
 
     reg  [31:0]   dum_q, dum_d;           // m[r][c] of the elim row op
     wire [32*L-1:0] mul_res;              // products leaving the multipliers

@@ -25,7 +25,7 @@ module matinv_pivinv #(
     // quotient bits per clock (1, 2 or 4)
     parameter integer C_DIV_RADIX_BITS = 2,
     // clocks from acceptance to result
-    parameter integer C_DIV_LATENCY    = 16,
+    parameter integer C_DIV_LATENCY    = 17,
     // 1: offer a pivot to the divider in the clock it is known
     parameter integer C_BYPASS         = 0,
     // recip_due looks this many clocks ahead (a scale's issue to its operand selection)

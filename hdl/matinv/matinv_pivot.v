@@ -204,8 +204,11 @@ module matinv_pivot #(
             reg  [30:0] best_key_q, best_key_d;
             reg         best_nan_q, best_nan_d;
             reg  [2:0]  best_pos_q, best_pos_d;
+            // the stored row of position p, registered: ptr_q[p_q] (the LUT RAM
+            // reads and the scoreboard check start from a register)
+            reg  [2:0]  p_phys_q, p_phys_d;
 
-            wire [2:0]  p_phys  = sel3(ptr_q, p_q);
+            wire [2:0]  p_phys  = p_phys_q;
             wire        p_ready = (step_q == 3'd0) ? (q_cnt_q > p_q)
                                                    : (sel3(rows, p_phys) == step_q + 3'd1);
 
@@ -298,13 +301,19 @@ module matinv_pivot #(
                 end
             end
 
+            always @* begin
+                p_phys_d = sel3(ptr_d, p_d);
+            end
+
             always @(posedge clk) begin
                 if (rst || kill) begin
                     ptr_q    <= IDENTITY;
                     colmap_q <= IDENTITY;
+                    p_phys_q <= 3'd0;
                 end else begin
                     ptr_q    <= ptr_d;
                     colmap_q <= colmap_d;
+                    p_phys_q <= p_phys_d;
                 end
             end
 

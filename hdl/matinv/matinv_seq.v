@@ -25,7 +25,7 @@ module matinv_seq #(
     // multiply-subtract lanes (1, 2, 3 or 6)
     parameter integer C_LANES       = 1,
     // fp32_mul latency in clocks
-    parameter integer C_MUL_LATENCY = 4,
+    parameter integer C_MUL_LATENCY = 7,
     // 1: start a scale as its reciprocal arrives (2+ lanes), 0: once it is stored
     parameter integer C_BYPASS      = 0,
     // clocks from the operand selection to the multipliers (matinv_lanes' C_OPERAND_REG)

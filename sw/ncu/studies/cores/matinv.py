@@ -8,40 +8,44 @@ from __future__ import annotations
 
 from ncu.studies.area import AreaConfig
 
-# the arithmetic of the default configuration: hdl/fp defaults, the dedicated reciprocal
+# the arithmetic of the default configuration (matinv6x6's defaults): the binary32 units at
+# their 100 MHz latencies (docs/timing.md), the dedicated reciprocal
 FP_DEFAULT = {
-    "C_MUL_LATENCY": 4,
-    "C_ADD_LATENCY": 5,
+    "C_MUL_LATENCY": 7,
+    "C_ADD_LATENCY": 6,
     "C_RECIP": 1,
     "C_DIV_RADIX_BITS": 2,
-    "C_DIV_LATENCY": 16,
+    "C_DIV_LATENCY": 17,
 }
 # the read and operand registers in front of the lanes (hdl/matinv/matinv_lanes.v)
 STAGES_DEFAULT = {"C_READ_REG": 1, "C_OPERAND_REG": 1}
-_DIV = {1: 29, 2: 16, 4: 9}  # reciprocal latency per radix (valid for both units)
+# reciprocal latency per radix: fp32_recip iterations + 3, fp32_div iterations + 5 (the
+# registers that take each unit past 100 MHz)
+_DIV = {1: {1: 30, 2: 17, 4: 10}, 0: {1: 31, 2: 18, 4: 12}}
 
 
 def _cfg(pivot: int, lanes: int, radix: int = 2, **extra: int) -> dict:
+    recip = extra.get("C_RECIP", FP_DEFAULT["C_RECIP"])
     return {
         "C_PIVOT": pivot,
         "C_LANES": lanes,
         **FP_DEFAULT,
         **STAGES_DEFAULT,
         "C_DIV_RADIX_BITS": radix,
-        "C_DIV_LATENCY": _DIV[radix],
+        "C_DIV_LATENCY": _DIV[recip][radix],
         **extra,
     }
 
 
 #: (name, parameters, note)
 STUDY_CONFIGS: list[tuple[str, dict, str]] = [
-    # the smallest arithmetic: fp32_addsub latency 6 (hdl/fp study), reciprocal radix 1
+    # the smallest arithmetic: reciprocal radix 1
     (
-        "matinv6x6 smallest (no pivot, 1 lane, add latency 6, recip radix 1)",
-        _cfg(0, 1, 1, C_ADD_LATENCY=6),
+        "matinv6x6 smallest (no pivot, 1 lane, recip radix 1)",
+        _cfg(0, 1, 1),
         "smallest",
     ),
-    ("matinv6x6 no pivot, 1 lane", _cfg(0, 1), "default"),
+    ("matinv6x6 default (no pivot, 1 lane)", _cfg(0, 1), "default"),
     ("matinv6x6 no pivot, 1 lane, fp32_div", _cfg(0, 1, C_RECIP=0), "general divider"),
     ("matinv6x6 no pivot, 1 lane, LUT RAM", _cfg(0, 1, C_MEM_STYLE=2), "no block RAM"),
     ("matinv6x6 no pivot, 2 lanes", _cfg(0, 2), ""),
