@@ -112,6 +112,7 @@ module matinv6x6 #(
     // input words; kill = a frame start clears every part's state
     wire        kill;
     wire        in_word;
+    wire [31:0] in_data;
     wire [2:0]  in_row;
     wire [2:0]  in_col;
     wire        frame_open;
@@ -178,15 +179,17 @@ module matinv6x6 #(
     // ---------------------------------------------------------------- FSL in
     matinv_frame_rx u_rx (
         .clk(clk), .rst(rst),
-        .s_exists(FSL_S_Exists), .s_control(FSL_S_Control), .s_read(FSL_S_Read),
+        .s_exists(FSL_S_Exists), .s_control(FSL_S_Control), .s_data(FSL_S_Data),
+        .s_read(FSL_S_Read),
         .in_start(kill), .in_word(in_word), .in_row(in_row), .in_col(in_col),
+        .in_data(in_data),
         .status_sent(status_sent), .frame_open(frame_open), .frame_run(frame_run),
         .discards(discards));
 
     // ---------------------------------------------------------------- the matrix
     matinv_banks #(.C_LANES(C_LANES), .C_MEM_STYLE(C_MEM_STYLE)) u_banks (
         .clk(clk),
-        .in_word(in_word), .in_row(in_row), .in_col(in_col), .in_data(FSL_S_Data),
+        .in_word(in_word), .in_row(in_row), .in_col(in_col), .in_data(in_data),
         .wb_valid(wb_valid), .wb_phys(wb_phys), .wb_grp(wb_grp), .wb_step(wb_step),
         .wb_data(wb_data),
         .iss_phys(iss_phys), .iss_grp(iss_grp),
@@ -212,7 +215,7 @@ module matinv6x6 #(
 
     matinv_pivot #(.C_PIVOT(C_PIVOT), .C_LANES(C_LANES)) u_pivot (
         .clk(clk), .rst(rst), .kill(kill),
-        .in_word(in_word), .in_row(in_row), .in_col(in_col), .in_data(FSL_S_Data),
+        .in_word(in_word), .in_row(in_row), .in_col(in_col), .in_data(in_data),
         .wb_valid(wb_valid), .wb_phys(wb_phys), .wb_grp(wb_grp), .wb_step(wb_step),
         .wb_data(wb_data),
         .rows(rows), .ro_active(ro_active),
@@ -265,7 +268,7 @@ module matinv6x6 #(
     // ---------------------------------------------------------------- flags, FSL out
     matinv_status #(.C_LANES(C_LANES)) u_status (
         .clk(clk), .rst(rst), .kill(kill),
-        .in_word(in_word), .in_data(FSL_S_Data), .zero_pivot(zero_pivot),
+        .in_word(in_word), .in_data(in_data), .zero_pivot(zero_pivot),
         .res_valid(res_valid), .res_flags(res_flags),
         .mo_valid(mo_valid), .mo_score(mo_score), .mul_flags(mul_flags),
         .wb_valid(wb_valid), .add_flags(add_flags),

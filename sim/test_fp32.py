@@ -682,17 +682,17 @@ async def throughput(dut) -> None:
 
 
 # ============================================================================ pytest
-DEFAULT_LATENCY = {0: 5, 1: 4, 2: 16}
+DEFAULT_LATENCY = {0: 6, 1: 7, 2: 18}
 CONFIGS = (
-    [{"C_OP": 1, "C_LATENCY": lat} for lat in (4, 1, 2, 3, 5, 6, 7)]
-    + [{"C_OP": 0, "C_LATENCY": lat} for lat in (5, 1, 2, 3, 4, 6)]
+    [{"C_OP": 1, "C_LATENCY": lat} for lat in (7, 1, 2, 3, 4, 5, 6)]
+    + [{"C_OP": 0, "C_LATENCY": lat} for lat in (6, 1, 2, 3, 4, 5)]
     + [
         {"C_OP": 2, "C_RADIX_BITS": k, "C_LATENCY": lat}
         for k, lat in (
-            (2, 16),
-            (2, 15),
-            (2, 17),
             (2, 18),
+            (2, 15),
+            (2, 16),
+            (2, 17),
             (1, 29),
             (1, 28),
             (1, 30),

@@ -32,15 +32,15 @@
 //       2          C       E
 //       1                  E
 // (measured area and post-route clock: `ncu area`, `ncu timing`)
-// Default C_LATENCY = 5.
+// Default C_LATENCY = 6 (every step in a clock of its own: the fastest clock).
 
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
 
 module fp32_addsub #(
-    // pipeline depth in clocks, 1 to 6 (see the table above); default 5
-    parameter integer C_LATENCY = 5
+    // pipeline depth in clocks, 1 to 6 (see the table above); default 6
+    parameter integer C_LATENCY = 6
 ) (
     input  wire        clk,
     input  wire        rst,

@@ -35,8 +35,8 @@
 //        4             7       9, 10          one every 8 clocks
 //                             11, 12          one every 9 clocks
 // (measured area and post-route clock: `ncu area`, `ncu timing`)
-// Default: C_RADIX_BITS = 2, C_LATENCY = 16 (the default C_LATENCY is the + 3 value of
-// whatever C_RADIX_BITS is set).
+// Default: C_RADIX_BITS = 2, C_LATENCY = 18 (the default C_LATENCY is the + 5 value of
+// whatever C_RADIX_BITS is set: every register of the table).
 
 `resetall
 `timescale 1ns / 1ps
@@ -46,8 +46,8 @@ module fp32_div #(
     // quotient bits per clock: 1, 2 or 4
     parameter integer C_RADIX_BITS = 2,
     // clocks from acceptance to result: ceil(26 / C_RADIX_BITS) + 2 .. + 5 (table
-    // above); default + 3 (16 for the default radix)
-    parameter integer C_LATENCY = (26 + C_RADIX_BITS - 1) / C_RADIX_BITS + 3
+    // above); default + 5 (18 for the default radix)
+    parameter integer C_LATENCY = (26 + C_RADIX_BITS - 1) / C_RADIX_BITS + 5
 ) (
     input  wire        clk,
     input  wire        rst,

@@ -36,15 +36,15 @@
 // (1 to 5: the registers of the first version; 6 cuts the rounding's first step off,
 // which is what limits 5; 7 also cuts the unpack. Measured area and post-route clock:
 // `ncu area`, `ncu timing`.)
-// Default C_LATENCY = 4.
+// Default C_LATENCY = 7 (every step in a clock of its own: the fastest clock).
 
 `resetall
 `timescale 1ns / 1ps
 `default_nettype none
 
 module fp32_mul #(
-    // pipeline depth in clocks, 1 to 7 (see the table above); default 4
-    parameter integer C_LATENCY = 4
+    // pipeline depth in clocks, 1 to 7 (see the table above); default 7
+    parameter integer C_LATENCY = 7
 ) (
     input  wire        clk,
     input  wire        rst,

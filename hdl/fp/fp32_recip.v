@@ -30,7 +30,7 @@
 //        1            27        29, 30    one every 28 clocks
 //        2            14        16, 17    one every 15 clocks
 //        4             7         9, 10    one every 8 clocks
-// Default: C_RADIX_BITS = 2, C_LATENCY = 16.
+// Default: C_RADIX_BITS = 2, C_LATENCY = 17 (the register inside the rounding).
 
 `resetall
 `timescale 1ns / 1ps
@@ -40,7 +40,7 @@ module fp32_recip #(
     // quotient bits per clock: 1, 2 or 4
     parameter integer C_RADIX_BITS = 2,
     // clocks from acceptance to result: ceil(27 / C_RADIX_BITS) + 2 or + 3
-    parameter integer C_LATENCY = 16
+    parameter integer C_LATENCY = 17
 ) (
     input  wire        clk,
     input  wire        rst,

@@ -3,9 +3,10 @@
 // frame, drops words outside a frame, counts discarded partial frames, and holds the
 // link while a frame is being computed and sent.
 //
-// Interface: s_read is FSL_S_Read. When in_word = 1 the word on the link is matrix
-// element (in_row, in_col) of the current frame; in_start = 1 (a control word) starts a
-// frame and clears every unit's state of the previous one ("kill"). frame_open: a frame
+// Interface: s_read is FSL_S_Read. The word read reaches the other units a clock later,
+// from registers: when in_word = 1, in_data is matrix element (in_row, in_col) of the
+// current frame; in_start = 1 (a control word) starts a frame and clears every unit's
+// state of the previous one ("kill"). frame_open: a frame
 // is being read or computed; frame_run: all 36 words are in, the result is being
 // computed and sent, until status_sent. discards: partial frames discarded since the
 // last status word (saturating).
@@ -15,25 +16,27 @@
 `default_nettype none
 
 module matinv_frame_rx (
-    input  wire       clk,
-    input  wire       rst,
+    input  wire        clk,
+    input  wire        rst,
 
-    // FSL slave side (data goes straight to the memories)
-    input  wire       s_exists,
-    input  wire       s_control,
-    output wire       s_read,
+    // FSL slave side
+    input  wire        s_exists,
+    input  wire        s_control,
+    input  wire [31:0] s_data,
+    output wire        s_read,
 
-    // the word read this clock
-    output wire       in_start,
-    output wire       in_word,
-    output wire [2:0] in_row,
-    output wire [2:0] in_col,
+    // the word read in the previous clock, registered
+    output wire        in_start,
+    output wire        in_word,
+    output wire [2:0]  in_row,
+    output wire [2:0]  in_col,
+    output wire [31:0] in_data,
 
     // frame state
-    input  wire       status_sent,
-    output wire       frame_open,
-    output wire       frame_run,
-    output wire [7:0] discards
+    input  wire        status_sent,
+    output wire        frame_open,
+    output wire        frame_run,
+    output wire [7:0]  discards
 );
 
     localparam [2:0] IDX_LAST = 3'd5;     // last row / column index
@@ -50,14 +53,38 @@ module matinv_frame_rx (
 
     assign s_read = s_exists && (fstate_q != F_RUN);
 
-    wire in_stray = s_read && !s_control && fstate_q == F_IDLE;
-    wire in_last  = in_word && in_row == IDX_LAST && in_col == IDX_LAST;
-    wire discard  = (in_start && fstate_q == F_LOAD) || (in_stray && !stray_q);
+    wire       rd_start = s_read && s_control;
+    wire       rd_word  = s_read && (s_control || fstate_q == F_LOAD);
+    wire [2:0] rd_row   = rd_start ? 3'd0 : row_q;
+    wire [2:0] rd_col   = rd_start ? 3'd0 : col_q;
+    wire       rd_last  = rd_word && rd_row == IDX_LAST && rd_col == IDX_LAST;
+    wire       in_stray = s_read && !s_control && fstate_q == F_IDLE;
+    wire       discard  = (rd_start && fstate_q == F_LOAD) || (in_stray && !stray_q);
 
-    assign in_start = s_read && s_control;
-    assign in_word  = s_read && (s_control || fstate_q == F_LOAD);
-    assign in_row   = in_start ? 3'd0 : row_q;
-    assign in_col   = in_start ? 3'd0 : col_q;
+    // the word goes to the other units a clock after its read: the frame start
+    // (kill, which resets nearly every register of the core) leaves a flip-flop
+    reg        in_start_q, in_word_q;
+    reg  [2:0] in_row_q, in_col_q;
+    reg [31:0] in_data_q;
+
+    always @(posedge clk) begin
+        if (rst) begin
+            in_start_q <= 1'b0;
+            in_word_q  <= 1'b0;
+        end else begin
+            in_start_q <= rd_start;
+            in_word_q  <= rd_word;
+        end
+        in_row_q  <= rd_row;
+        in_col_q  <= rd_col;
+        in_data_q <= s_data;
+    end
+
+    assign in_start = in_start_q;
+    assign in_word  = in_word_q;
+    assign in_row   = in_row_q;
+    assign in_col   = in_col_q;
+    assign in_data  = in_data_q;
 
     always @* begin
         fstate_d   = fstate_q;
@@ -65,14 +92,14 @@ module matinv_frame_rx (
         col_d      = col_q;
         stray_d    = stray_q;
         discards_d = discards_q;
-        if (in_word) begin
-            col_d = (in_col == IDX_LAST) ? 3'd0 : in_col + 3'd1;
-            row_d = (in_col == IDX_LAST) ? in_row + 3'd1 : in_row;
+        if (rd_word) begin
+            col_d = (rd_col == IDX_LAST) ? 3'd0 : rd_col + 3'd1;
+            row_d = (rd_col == IDX_LAST) ? rd_row + 3'd1 : rd_row;
         end
-        if (in_start) begin
+        if (rd_start) begin
             fstate_d = F_LOAD;
         end
-        if (in_last) begin
+        if (rd_last) begin
             fstate_d = F_RUN;
         end
         if (status_sent) begin
@@ -80,7 +107,7 @@ module matinv_frame_rx (
         end
         if (in_stray) begin
             stray_d = 1'b1;
-        end else if (in_start) begin
+        end else if (rd_start) begin
             stray_d = 1'b0;
         end
         if (status_sent) begin

@@ -170,28 +170,40 @@ module matinv_pivot #(
             end
 
             // ---- row scales and their reciprocals
+            // The request and its operand leave registers (they feed the divider's
+            // input stage): q_want_q says row qi_q was loaded a clock ago, q_x_q is
+            // s_mem[qi_q] read a clock ago (s_r is written with the row's last word,
+            // before the row counts as loaded).
             reg  [2:0]  qi_q, qi_d;           // next row whose q_r is requested
             reg  [2:0]  q_cnt_q, q_cnt_d;     // q_r received (in row order)
+            reg         q_want_q, q_want_d;
+            reg  [30:0] q_x_q, q_x_d;
+            wire [30:0] s_rd = s_mem[qi_d];
 
-            assign q_want = (qi_q != 3'd6) && sel3(rows, qi_q) != ROW_EMPTY;
-            assign q_x    = {1'b0, s_mem[qi_q]};
+            assign q_want = q_want_q;
+            assign q_x    = {1'b0, q_x_q};
             assign q_row  = qi_q;
 
             always @* begin
-                smax_d  = in_word ? smax_n : smax_q;
-                qi_d    = q_taken ? qi_q + 3'd1 : qi_q;
-                q_cnt_d = q_valid ? q_cnt_q + 3'd1 : q_cnt_q;
+                smax_d   = in_word ? smax_n : smax_q;
+                qi_d     = q_taken ? qi_q + 3'd1 : qi_q;
+                q_cnt_d  = q_valid ? q_cnt_q + 3'd1 : q_cnt_q;
+                q_want_d = (qi_d != 3'd6) && sel3(rows, qi_d) != ROW_EMPTY;
+                q_x_d    = s_rd;
             end
 
             always @(posedge clk) begin
                 if (rst || kill) begin
-                    qi_q    <= 3'd0;
-                    q_cnt_q <= 3'd0;
+                    qi_q     <= 3'd0;
+                    q_cnt_q  <= 3'd0;
+                    q_want_q <= 1'b0;
                 end else begin
-                    qi_q    <= qi_d;
-                    q_cnt_q <= q_cnt_d;
+                    qi_q     <= qi_d;
+                    q_cnt_q  <= q_cnt_d;
+                    q_want_q <= q_want_d;
                 end
                 smax_q <= smax_d;
+                q_x_q  <= q_x_d;
             end
 
             // ---- pivot of step c: argmax over p >= c of |m[p][c]| * q_p

@@ -14,7 +14,7 @@ module tb_fp32 #(
     // core under test: 0 fp32_addsub, 1 fp32_mul, 2 fp32_div
     parameter integer C_OP      = 1,
     // C_LATENCY of the core
-    parameter integer C_LATENCY = 4,
+    parameter integer C_LATENCY = 7,
     // fp32_div only: quotient bits per clock (C_RADIX_BITS of fp32_div)
     parameter integer C_RADIX_BITS = 2,
     // bulk vectors per load

@@ -13,7 +13,7 @@
 module tb_fp32_recip #(
     // C_RADIX_BITS and C_LATENCY of the unit
     parameter integer C_RADIX_BITS = 2,
-    parameter integer C_LATENCY    = 16,
+    parameter integer C_LATENCY    = 17,
     // bulk vectors per load
     parameter integer C_DEPTH      = 65536
 ) (

@@ -27,7 +27,7 @@ AREA = (
             "fp",
             unit="fp32_addsub",
             parameters={"C_LATENCY": lat},
-            note="default" if lat == 5 else "",
+            note="default" if lat == 6 else "",
         )
         for lat in (1, 2, 3, 4, 5, 6)
     ]
@@ -37,7 +37,7 @@ AREA = (
             "fp",
             unit="fp32_mul",
             parameters={"C_LATENCY": lat},
-            note="default" if lat == 4 else "",
+            note="default" if lat == 7 else "",
         )
         for lat in (1, 2, 3, 4, 5, 6, 7)
     ]
@@ -47,7 +47,7 @@ AREA = (
             "fp",
             unit="fp32_div",
             parameters={"C_RADIX_BITS": k, "C_LATENCY": lat},
-            note="default" if (k, lat) == (2, 16) else "",
+            note="default" if (k, lat) == (2, 18) else "",
         )
         for k, lat in DIV_CONFIGS
     ]
@@ -57,7 +57,7 @@ AREA = (
             "fp",
             unit="fp32_recip",
             parameters={"C_RADIX_BITS": k, "C_LATENCY": lat},
-            note="default" if (k, lat) == (2, 16) else "",
+            note="default" if (k, lat) == (2, 17) else "",
         )
         for k, lat in RECIP_CONFIGS
     ]
