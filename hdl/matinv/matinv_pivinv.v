@@ -80,13 +80,18 @@ module matinv_pivinv #(
     reg  [31:0] pv_val_q, pv_val_d;     // its pivot
     wire        div_ready;
 
+    // kill only gates the requests; the operand is selected without it (it leaves a
+    // flip-flop of wide fan-out, the operand goes through the divider's 3M adder): a
+    // killed q request leaves nothing to issue in its clock (no pivot is made while a
+    // row is being scored), and a pivot made while an old one waits (pv_req_q, killed
+    // by this frame start) is stored and issued a clock later
     wire        q_go     = q_want && !kill;
     wire        pv_old   = pv_req_q && !kill;
-    wire        pv_now   = (C_BYPASS != 0) && pv_set && !pv_old;
+    wire        pv_now   = (C_BYPASS != 0) && pv_set && !pv_req_q;
     wire        pv_want  = (pv_old || pv_now) && !q_go;
-    wire [2:0]  pv_step  = pv_old ? pv_step_q : pv_set_step;
-    wire [31:0] pv_value = (C_BYPASS == 0 || pv_old) ? pv_val_q : pv_set_val;
-    wire [31:0] div_x    = q_go ? q_x : pv_value;
+    wire [2:0]  pv_step  = pv_req_q ? pv_step_q : pv_set_step;
+    wire [31:0] pv_value = (C_BYPASS == 0 || pv_req_q) ? pv_val_q : pv_set_val;
+    wire [31:0] div_x    = q_want ? q_x : pv_value;
     wire        div_go   = (q_go || pv_want) && div_ready;
 
     assign q_taken    = div_go && q_go;
