@@ -10,8 +10,8 @@ Sources, all read when the report is made:
     split into put, compute and get; OPB cycles per record written);
   - the thesis' MicroBlaze cycles per call: the table of docs/design.md §6 (config 3,
     program and data in block RAM, the fastest);
-  - Fmax: the post-route results of `make timing` in build/timing/ when present (the
-    system runs on one clock: the slowest of its cores); else only 50 MHz.
+  - Fmax: the post-route result of `make timing` for ncu_top with its default
+    parameters (build/timing/) when present and up to date; else only 50 MHz.
 
 The epoch is one IMU sample (75 Hz as the thesis, 100 Hz as data/drive_0708). The
 budget is the worst epoch: the one in which a GNSS update (one 6x6 inverse) and the end
@@ -41,7 +41,6 @@ THESIS_ROWS = {
     "DWT de-noise, 75 samples, 3 levels": "dwt3",
     "DWT de-noise, 75 samples, 5 levels": "dwt5",
 }
-SYSTEM_TOPS = ("matinv6x6", "dwt_db5_pipeline", "opb_uart_buffered", "fsl_if")
 #: preferred hardware run: the thesis scenario, else the drive segment of make sim
 RUNS = ("hil_kingston", "hil_drive_segment")
 
@@ -73,24 +72,17 @@ def hil_run() -> tuple[str, dict[str, Any]] | None:
 
 
 def fmax_mhz() -> tuple[float, str] | None:
-    """The system's post-route Fmax (the slowest core of ncu_top) from build/timing/,
-    and which core limits it; None when `make timing` has not run."""
-    best: dict[str, float] = {}
-    folder = build_dir() / "timing"
-    for path in sorted(folder.glob("*.json")) if folder.exists() else []:
-        try:
-            r = json.loads(path.read_text())
-        except json.JSONDecodeError:
-            continue
-        top, f = r.get("top"), r.get("fmax_median")
-        if top in SYSTEM_TOPS and isinstance(f, int | float):
-            best[top] = max(best.get(top, 0.0), float(f))
-    if not best:
+    """The system's post-route Fmax: the median over the seeds of `ncu timing`'s result
+    for ncu_top with its default parameters (build/timing/, up to date with the sources),
+    and its critical path; None when `make timing` has not measured it."""
+    from ncu.studies import timing
+    from ncu.studies.cores.system import TIMING_CONFIGS
+
+    r = timing.cached(TIMING_CONFIGS[0])
+    if r is None:
         return None
-    top = min(best, key=lambda k: best[k])
-    return best[top], top + (
-        "" if len(best) == len(SYSTEM_TOPS) else f" (of {', '.join(sorted(best))} measured)"
-    )
+    crit = r.get("critical") or {}
+    return float(r["fmax_median"]), f"{crit.get('start')} -> {crit.get('end')}"
 
 
 def epoch_work(acc: dict[str, Any], thesis: dict[str, int]) -> dict[str, float]:
@@ -170,7 +162,8 @@ def clocks() -> tuple[list[tuple[str, float]], str]:
         )
     out.append((f"Fmax {f[0]:.1f} MHz", f[0]))
     return out, (
-        f"Fmax: {f[0]:.1f} MHz post-route (median of seeds, build/timing/), limited by {f[1]}."
+        f"Fmax: {f[0]:.1f} MHz post-route (ncu_top, median of seeds, build/timing/); "
+        f"critical path {f[1]}."
     )
 
 

@@ -37,10 +37,10 @@ def _area(args: argparse.Namespace) -> int:
 
 
 def _timing(args: argparse.Namespace) -> int:
-    from ncu.studies import area, timing
+    from ncu.studies import timing
 
     configs = [
-        c for c in area.all_configs() if not args.only or any(s in c.name for s in args.only)
+        c for c in timing.all_configs() if not args.only or any(s in c.name for s in args.only)
     ]
     if not configs:
         print("timing: no configuration matches", file=sys.stderr)

@@ -462,7 +462,7 @@ def sections(results: list[dict], markdown: bool = True) -> list[str]:
     figs = figures.load_all()
     out = []
     for mod in cores.modules():
-        configs = getattr(mod, "AREA", [])
+        configs = getattr(mod, "AREA", []) + getattr(mod, "TIMING_CONFIGS", [])
         latency = getattr(mod, "LATENCY", None)
         timing = getattr(mod, "TIMING", None)
         body = rows(results, configs, latency, timing, figs)
@@ -483,8 +483,15 @@ def sections(results: list[dict], markdown: bool = True) -> list[str]:
     return out
 
 
+def all_configs() -> list[AreaConfig]:
+    """What `ncu timing` measures: every core's AREA configurations, then each module's
+    TIMING_CONFIGS (the system top)."""
+    from ncu.studies import area, cores
+
+    extra = [cfg for mod in cores.modules() for cfg in getattr(mod, "TIMING_CONFIGS", [])]
+    return area.all_configs() + extra
+
+
 def all_results() -> list[dict]:
     """Every up-to-date cached result (the report uses what `make timing` measured)."""
-    from ncu.studies import area
-
-    return [r for cfg in area.all_configs() if (r := cached(cfg)) is not None]
+    return [r for cfg in all_configs() if (r := cached(cfg)) is not None]
