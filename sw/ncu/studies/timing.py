@@ -361,6 +361,7 @@ COLUMNS = [
     ("Fmax MHz (median)", "fmax_median"),
     ("best", "fmax_best"),
     ("latency ns", "latency_ns"),
+    ("k frames/s", "kframes_per_s"),
     ("LUT4", "lut4"),
     ("CCU2C", "ccu2c"),
     ("slice LUTs", "comb"),
@@ -427,6 +428,9 @@ def rows(
         fig = figure_for(cfg, latency, timing, figs)
         cycles = fig.get(timing["cycles"]) if fig and timing else None
         ns = cycles * 1000.0 / r["fmax_median"] if cycles is not None else None
+        # throughput: back-to-back frames, one per TIMING["period"] cycles, at median Fmax
+        period = fig.get(timing["period"]) if fig and timing and "period" in timing else None
+        kfps = r["fmax_median"] * 1e3 / period if period else None
         crit = r.get("critical") or {}
         path = (
             (
@@ -441,6 +445,7 @@ def rows(
             **r,
             "cycles": cycles,
             "latency_ns": None if ns is None else round(ns, 1),
+            "kframes_per_s": None if kfps is None else round(kfps, 1),
             "path": path,
         }
         out.append([values.get(k) for _, k in COLUMNS])

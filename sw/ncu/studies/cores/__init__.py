@@ -4,6 +4,12 @@ AREA: list[AreaConfig]      configurations synthesised by `ncu area`
 LATENCY: dict               how `ncu latency` tabulates that core's figures:
     {"title": str, "match": {"core": name}, "columns": [(header, key), ...],
      "reference": "text line with the thesis / vendor figures to compare"}
+TIMING: dict                how `ncu timing` puts its Fmax beside the latency figures:
+    {"title": str, "cycles": figure key of the latency in clocks (or None),
+     "period": figure key of the clocks per frame back to back (optional: throughput),
+     "where": {field: value} the figure must have, "fields": parameters -> figure fields,
+     "unit_is_top": the figure's "unit" must be the top, "what": what "cycles" counts}
+TIMING_CONFIGS: list[AreaConfig]   placed and routed by `ncu timing` only (ncu_top)
 """
 
 from __future__ import annotations

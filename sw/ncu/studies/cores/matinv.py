@@ -82,9 +82,11 @@ LATENCY = {
     "and 37 out over a 32-bit FSL takes 72 cycles at least",
 }
 
-#: `ncu timing`: the cycles beside Fmax are one frame, first word in to status out
+#: `ncu timing`: the cycles beside Fmax are one frame, first word in to status out; the
+#: throughput is one frame per "frame_period" cycles (frames sent back to back)
 TIMING = {
     "title": "6x6 inverse (matinv6x6)",
     "cycles": "cycles",
+    "period": "frame_period",
     "what": "one frame unstalled, first input word read -> status word written",
 }
