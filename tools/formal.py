@@ -11,6 +11,15 @@ exits non-zero if any task did not pass.
     python tools/formal.py                    # every proof
     python tools/formal.py -k fsl_if          # tasks whose name contains fsl_if
     python tools/formal.py --root /tmp/copy   # the proofs of another tree (mutation test)
+
+The RTL a proof reads comes from the FuseSoC manifests, never from a hand-made list: a
+`.sby` file names its cores in a header line `# rtl: <core> ...` (the `default` target
+of each, dependencies first, as sw/ncu/manifest.py resolves them) and writes `@rtl@`
+where the file names go, in [script] (the names, space-separated) and in [files] (one
+path a line). A header line `# abstract: yes` replaces every manifest file that has a
+namesake in formal/abstract/ by that abstract model (the kernels' framing proofs: the
+arithmetic units with exact valid timing and free results). The expanded `.sby` is
+written to the build directory and run from there.
 """
 
 from __future__ import annotations
@@ -85,11 +94,60 @@ def list_tasks(root: Path) -> list[Task]:
     return tasks
 
 
-def task_config(root: Path, task: Task) -> tuple[str, str]:
+RTL_TOKEN = "@rtl@"
+
+
+def rtl_files(root: Path, sby: Path) -> list[Path]:
+    """The RTL of a proof: the manifests' files of the cores on its `# rtl:` line, with
+    formal/abstract/ namesakes in their place if its `# abstract:` line says yes."""
+    text = sby.read_text()
+    m = re.search(r"^#\s*rtl:\s*(.+)$", text, re.M)
+    if not m:
+        sys.exit(f"formal: {sby.name} uses {RTL_TOKEN} but has no '# rtl: <core> ...' line")
+    # the manifests of `root` (the mutation test's copy), read by this checkout's ncu
+    os.environ["NCU_ROOT"] = str(root)
+    sys.path.insert(0, str(REPO / "sw"))
+    from ncu import manifest
+
+    manifest.cores.cache_clear()
+    found: dict[Path, None] = {}
+    for name in m.group(1).split():
+        for path in manifest.files(name):
+            found.setdefault(path, None)
+    abstract = re.search(r"^#\s*abstract:\s*yes\s*$", text, re.M) is not None
+    models = {p.name: p for p in (root / "formal" / "abstract").glob("*.v")} if abstract else {}
+    return [models.get(p.name, p) for p in found]
+
+
+def expand_sby(root: Path, build: Path, stem: str) -> Path:
+    """formal/<stem>.sby with its RTL list filled in and its [files] made absolute,
+    written to build/<stem>.sby (the file sby runs)."""
+    src = root / "formal" / f"{stem}.sby"
+    text = src.read_text()
+    rtl = rtl_files(root, src) if RTL_TOKEN in text else []
+    lines: list[str] = []
+    section = None
+    for line in text.splitlines():
+        bare = line.split("#", 1)[0].strip()
+        if bare.startswith("["):
+            section = bare.strip("[]")
+            lines.append(line)
+        elif section == "files" and bare == RTL_TOKEN:
+            lines.extend(str(p) for p in rtl)
+        elif section == "files" and bare:
+            lines.append(str((root / "formal" / bare).resolve()))
+        else:
+            lines.append(line.replace(RTL_TOKEN, " ".join(p.name for p in rtl)))
+    out = build / f"{stem}.sby"
+    out.write_text("\n".join(lines) + "\n")
+    return out
+
+
+def task_config(build: Path, task: Task) -> tuple[str, str]:
     """(method, depth) of a task from its options as sby sees them (--dumpcfg)."""
     out = subprocess.run(
         [sys.executable, tool_paths()["yowasp-sby"], "--dumpcfg", f"{task.sby}.sby", task.task],
-        cwd=root / "formal",
+        cwd=build,
         capture_output=True,
         text=True,
         check=False,
@@ -109,7 +167,7 @@ def task_props(root: Path, task: Task) -> str:
 
 
 def run_task(root: Path, build: Path, task: Task, tools: dict[str, str]) -> Result:
-    method, depth = task_config(root, task)
+    method, depth = task_config(build, task)
     workdir = build / f"{task.sby}_{task.task}"
     if workdir.exists():
         shutil.rmtree(workdir)
@@ -134,9 +192,7 @@ def run_task(root: Path, build: Path, task: Task, tools: dict[str, str]) -> Resu
         task.task,
     ]
     t0 = time.monotonic()
-    proc = subprocess.run(
-        cmd, cwd=root / "formal", env=env, capture_output=True, text=True, check=False
-    )
+    proc = subprocess.run(cmd, cwd=build, env=env, capture_output=True, text=True, check=False)
     seconds = time.monotonic() - t0
     (build / f"{task.sby}_{task.task}.log").write_text(proc.stdout + proc.stderr)
     status_file = workdir / "status"
@@ -169,12 +225,14 @@ def main(argv: list[str] | None = None) -> int:
     tasks = [
         t
         for t in list_tasks(root)
-        if args.pattern in t.name and (t.default or (args.pattern and args.pattern in t.task))
+        if args.pattern in t.name and (t.default or (args.pattern and t.task in args.pattern))
     ]
     if not tasks:
         print(f"formal: no task matches '{args.pattern}'", file=sys.stderr)
         return 1
     tools = tool_paths()
+    for stem in sorted({t.sby for t in tasks}):
+        expand_sby(root, build, stem)
     t0 = time.monotonic()
     with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
         results = list(pool.map(lambda t: run_task(root, build, t, tools), tasks))

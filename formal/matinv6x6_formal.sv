@@ -1,0 +1,213 @@
+// Formal properties of matinv6x6's framing (docs/design.md §4.1), at its FSL ports, with
+// the binary32 units replaced by formal/abstract/ (exact valid timing, free results and
+// flags): the properties hold for any arithmetic. Read by Yosys' slang frontend;
+// hierarchical references reach the frame receiver and transmitter (matinv_frame_rx,
+// matinv_frame_tx) and the step the transmitter waits on, for the inductive invariants.
+//
+// Every input is free in every clock: FSL_Rst (after the first reset: a reset in any
+// state), FSL_S_Exists, FSL_S_Data, FSL_S_Control, FSL_M_Full. The wrapper models, from
+// the ports only, what §4.1 says the core does with the words it reads:
+//   f_open, f_cnt: a frame is being read, f_cnt of its 36 words are in (a control word
+//     starts one, a control word in mid frame restarts it, data words outside a frame
+//     are dropped);
+//   f_pend: a frame is complete (36 words) and its answer not yet sent;
+//   f_out: data words of the answer written so far;
+//   f_disc, f_stray: discarded partial frames since the last status word (a restart, or
+//     the first of a run of stray words), saturating at 255.
+// Properties (F_LIVE = 0, proved by k-induction):
+//   - FSL_S_Read only while FSL_S_Exists; never while a complete frame is unanswered
+//     (a new frame is read after the status word);
+//   - FSL_M_Write never while FSL_M_Full; only for a complete frame; its 36 data words
+//     (control 0), then exactly one status word (control 1), nothing more: one output
+//     frame of 37 words per input frame;
+//   - the status word: bits 15:8 = the modelled discard count, bits 31:16 and 7:3 = 0;
+//   - reset in any state: the next clock the core is idle (reads a waiting word, writes
+//     nothing, and the model's empty state is its own).
+// With F_LIVE = 1 (a bounded check, not induction): a complete frame is answered within
+// F_BOUND clocks with FSL_M_Full = 0 (the answer's progress depends on the pipeline,
+// which this proof deliberately does not constrain).
+// Covers: a frame completed (its status word written), a truncated frame reported (a
+// status word with a nonzero discard count), a write held off by FSL_M_Full.
+
+`default_nettype none
+
+module matinv6x6_formal #(
+    parameter integer C_PIVOT       = 0,
+    parameter integer C_LANES       = 6,
+    parameter integer C_MUL_LATENCY = 1,
+    parameter integer C_ADD_LATENCY = 1,
+    parameter integer C_RECIP       = 1,
+    parameter integer C_DIV_RADIX_BITS = 4,
+    parameter integer C_DIV_LATENCY = 9,
+    parameter integer C_MEM_STYLE   = 2,
+    parameter integer F_LIVE        = 0,
+    parameter integer F_BOUND       = 200,
+    // 1: the input data are 0 (the cover task: a witness needs no particular data, and
+    // constant data keep the deep search fast)
+    parameter integer F_ZERO_DATA   = 0,
+    // 1: the covers of a whole frame (see below)
+    parameter integer F_DEEP        = 0
+) (
+    input wire        clk,
+    input wire        rst,
+    input wire        s_exists,
+    input wire [31:0] s_data,
+    input wire        s_control,
+    input wire        m_full
+);
+
+    wire        s_read;
+    wire        m_write;
+    wire [31:0] m_data;
+    wire        m_control;
+
+    matinv6x6 #(
+        .C_PIVOT(C_PIVOT), .C_LANES(C_LANES),
+        .C_MUL_LATENCY(C_MUL_LATENCY), .C_ADD_LATENCY(C_ADD_LATENCY),
+        .C_RECIP(C_RECIP), .C_DIV_RADIX_BITS(C_DIV_RADIX_BITS),
+        .C_DIV_LATENCY(C_DIV_LATENCY), .C_MEM_STYLE(C_MEM_STYLE)
+    ) dut (
+        .FSL_Clk(clk), .FSL_Rst(rst),
+        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data),
+        .FSL_S_Control(s_control), .FSL_S_Exists(s_exists),
+        .FSL_M_Clk(1'b0), .FSL_M_Write(m_write), .FSL_M_Data(m_data),
+        .FSL_M_Control(m_control), .FSL_M_Full(m_full));
+
+    // ------------------------------------------------------------------ model
+    localparam [5:0] LAST_WORD = 6'd35;
+    localparam [5:0] N_DATA    = 6'd36;
+
+    wire rd    = s_read && s_exists;
+    wire wr    = m_write && !m_full;
+    wire st_wr = wr && m_control;
+
+    reg        f_init = 1'b0;
+    reg        f_rst_past = 1'b0;
+    reg        f_open = 1'b0;
+    reg  [5:0] f_cnt = 6'd0;
+    reg        f_pend = 1'b0;
+    reg  [5:0] f_out = 6'd0;
+    reg  [7:0] f_disc = 8'd0;
+    reg        f_stray = 1'b0;
+    reg  [8:0] f_wait = 9'd0;
+    reg        f_done = 1'b0;           // covers
+    reg        f_trunc_rep = 1'b0;
+    reg        f_held = 1'b0;
+
+    wire f_start = rd && s_control;
+    wire f_word  = rd && !s_control && f_open;
+    wire f_drop  = rd && !s_control && !f_open;
+    wire f_disc_ev = (f_start && f_open) || (f_drop && !f_stray);
+
+    always @(*) if (!f_init) assume (rst);
+    always @(*) if (F_ZERO_DATA != 0) assume (s_data == 32'd0);
+
+    always @(posedge clk) begin
+        f_rst_past <= rst;
+        if (rst) begin
+            f_init  <= 1'b1;
+            f_open  <= 1'b0;
+            f_cnt   <= 6'd0;
+            f_pend  <= 1'b0;
+            f_out   <= 6'd0;
+            f_disc  <= 8'd0;
+            f_stray <= 1'b0;
+            f_wait  <= 9'd0;
+        end else begin
+            if (f_start) begin
+                f_open <= 1'b1;
+                f_cnt  <= 6'd1;
+            end else if (f_word) begin
+                f_cnt <= f_cnt + 6'd1;
+                if (f_cnt == LAST_WORD) begin
+                    f_open <= 1'b0;
+                    f_pend <= 1'b1;
+                end
+            end
+            if (f_drop) begin
+                f_stray <= 1'b1;
+            end else if (f_start) begin
+                f_stray <= 1'b0;
+            end
+            if (st_wr) begin
+                f_pend <= 1'b0;
+                f_out  <= 6'd0;
+                f_disc <= 8'd0;
+            end else begin
+                if (wr) f_out <= f_out + 6'd1;
+                if (f_disc_ev && f_disc != 8'hFF) f_disc <= f_disc + 8'd1;
+            end
+            if (st_wr || !f_pend) begin
+                f_wait <= 9'd0;
+            end else if (!m_full && f_wait != 9'h1FF) begin
+                f_wait <= f_wait + 9'd1;
+            end
+        end
+        if (f_init && !rst) begin
+            if (st_wr) f_done <= 1'b1;
+            if (st_wr && m_data[15:8] != 8'd0) f_trunc_rep <= 1'b1;
+            if (m_full && dut.u_tx.out_on && (dut.u_tx.st_q || dut.u_tx.rd_ok_q)) begin
+                f_held <= 1'b1;
+            end
+        end
+    end
+
+    // ------------------------------------------------------------------ ports
+    always @(*) if (f_init) begin
+        if (s_read) assert (s_exists);
+        if (f_pend) assert (!s_read);
+        if (m_write) assert (!m_full);
+        if (wr) assert (f_pend);
+        if (wr) assert (m_control == (f_out == N_DATA));
+        if (st_wr) begin
+            assert (m_data[15:8] == f_disc);
+            assert (m_data[31:16] == 16'd0 && m_data[7:3] == 5'd0);
+        end
+        assert (f_out <= N_DATA);
+        if (!f_pend) assert (f_out == 6'd0);
+        if (f_open) assert (f_cnt >= 6'd1 && f_cnt <= LAST_WORD);
+        assert (!(f_open && f_pend));
+        // the clock after a reset: idle
+        if (f_rst_past) begin
+            assert (s_read == s_exists);
+            assert (!m_write);
+        end
+        if (F_LIVE != 0) assert (f_wait <= F_BOUND[8:0]);
+    end
+
+    // ------------------------------------------------------------------ invariants
+    // the receiver's state is the model's, the transmitter's position is f_out
+    wire [1:0] rx_state = dut.u_rx.fstate_q;
+    wire [5:0] rx_pos   = 6'd6 * {3'd0, dut.u_rx.row_q} + {3'd0, dut.u_rx.col_q};
+    wire [5:0] tx_pos   = 6'd6 * {3'd0, dut.u_tx.i_q} + {3'd0, dut.u_tx.j_q};
+    always @(*) if (f_init) begin
+        assert (rx_state != 2'd3);
+        assert ((rx_state == 2'd1) == f_open);
+        assert ((rx_state == 2'd2) == f_pend);
+        if (f_open) assert (rx_pos == f_cnt && dut.u_rx.col_q <= 3'd5);
+        assert (dut.u_rx.discards_q == f_disc);
+        assert (dut.u_rx.stray_q == f_stray);
+        assert (dut.u_tx.step <= 3'd6);
+        assert (dut.u_tx.j_q <= 3'd5);
+        assert (dut.u_tx.st_q == (dut.u_tx.i_q == 3'd6));
+        if (dut.u_tx.i_q == 3'd6) assert (dut.u_tx.j_q == 3'd0);
+        if (dut.u_tx.out_on) assert (tx_pos == f_out);
+        else assert (f_out == 6'd0);
+        if (f_pend && !dut.u_tx.out_on) assert (tx_pos == 6'd0 && !dut.u_tx.st_q);
+    end
+
+    // ------------------------------------------------------------------ covers
+    // F_DEEP = 1: the covers of a whole frame (over 140 clocks); 0: those of the input
+    // side, reached in a few clocks (a restart counted, a stray run counted once)
+    always @(*) if (f_init && !rst) begin
+        if (F_DEEP != 0) begin
+            cover (f_done);
+            cover (f_trunc_rep);
+            cover (f_held);
+        end else begin
+            cover (f_open && f_disc == 8'd2 && !f_stray);
+            cover (f_open && f_cnt == 6'd3 && f_disc == 8'd1);
+        end
+    end
+
+endmodule
