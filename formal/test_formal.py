@@ -136,6 +136,20 @@ MUTANTS = [
         "dbus_q <= rdata & lanes;",
         "Sl_DBus driven outside read acknowledges",
     ),
+    Mutant(
+        "matinv6x6:frame_prove",
+        "hdl/matinv/matinv_frame_tx.v",
+        "wire       at_end  = take && i_q == IDX_LAST && j_q == IDX_LAST;",
+        "wire       at_end  = take && i_q == IDX_LAST && j_q == 3'd4;",
+        "output frame one data word short (status word after 35 words)",
+    ),
+    Mutant(
+        "dwt_db5_pipeline:frame_prove",
+        "hdl/dwt/dwt_frame.v",
+        "trunc    = 1'b1;",
+        "trunc    = 1'b0;",
+        "truncated frame not reported (no status word, the next header read)",
+    ),
 ]
 
 

@@ -1,0 +1,243 @@
+// Formal properties of dwt_db5_pipeline's framing (docs/design.md §4.2), with the MAC
+// array replaced by formal/abstract/dwt_mac.v (exact valid, tag and busy timing, a free
+// sum): the properties hold for any data. Read by Yosys' slang frontend; hierarchical
+// references reach the frame state machine (dwt_frame), the idle flags it waits on and
+// the write side of the output FIFO (dwt_out's fifo_fwft).
+//
+// Every input is free in every clock: FSL_Rst (after the first reset: a reset in any
+// state), FSL_S_Exists, FSL_S_Data, FSL_S_Control, FSL_M_Full. The words of a frame are
+// checked where they enter the output FIFO (push = its wr_en, din = {control, data}):
+// fifo_fwft's own proof (formal/fifo_fwft.sby: no loss, no duplication, order and
+// integrity) carries them unchanged to FSL_M_*. The wrapper models, from the input
+// ports only, what §4.2 says:
+//   f_open, f_cnt: a frame is being read (its header in f_hdr), f_cnt samples are in;
+//   f_pend: C_WINDOW samples are in, the frame is being computed and sent;
+//   f_exp: data words its output frame has (0 for a bad header; C_WINDOW in modes 0 to
+//     2; the wavedec lengths in mode 3), f_push: data words pushed so far.
+// Properties (F_LIVE = 0, k-induction):
+//   - FSL_S_Read only while FSL_S_Exists; a header read only between frames; no read
+//     while a complete frame is being answered; FSL_M_Write never while FSL_M_Full;
+//   - data words pushed only for a complete frame with a good header;
+//   - one status word per frame: pushed once for a complete frame (truncated bit 0), or
+//     at once when a control word arrives in mid frame (bit 18, the control word then
+//     read as the next header); tag = the header's, bit 17 = bad header, bits 31:19,
+//     7:0 = 0; none otherwise;
+//   - reset in any state: the next clock the core is idle (reads a waiting word, pushes
+//     and writes nothing).
+// With F_LIVE = 1 (a bounded check): also the output length (f_push < f_exp at every
+// data push, f_push = f_exp at the status word) and a complete frame answered within
+// F_BOUND clocks with FSL_M_Full = 0. These depend on the read, feed and MAC pipelines,
+// which this proof deliberately does not constrain, so they are checked to a bound.
+// Covers (F_DEEP = 1): an output frame completed, a truncated frame reported, the output
+// link full with a word waiting; (F_DEEP = 0) a truncated frame's status word, a bad
+// header's frame consumed.
+
+`default_nettype none
+
+module dwt_db5_pipeline_formal #(
+    parameter integer C_WINDOW       = 10,
+    parameter integer C_MAX_LEVELS   = 1,
+    parameter integer C_DATA_WIDTH   = 8,
+    parameter integer C_MACS         = 10,
+    parameter integer C_MEDIAN_STYLE = 1,
+    parameter integer C_MEM_STYLE    = 2,
+    parameter integer F_LIVE         = 0,
+    parameter integer F_BOUND        = 200,
+    // 1: the input data are 0 except the header's fields (the deep cover task)
+    parameter integer F_ZERO_DATA    = 0,
+    parameter integer F_DEEP         = 0
+) (
+    input wire        clk,
+    input wire        rst,
+    input wire        s_exists,
+    input wire [31:0] s_data,
+    input wire        s_control,
+    input wire        m_full
+);
+
+    wire        s_read;
+    wire        m_write;
+    wire [31:0] m_data;
+    wire        m_control;
+
+    dwt_db5_pipeline #(
+        .C_WINDOW(C_WINDOW), .C_MAX_LEVELS(C_MAX_LEVELS), .C_DATA_WIDTH(C_DATA_WIDTH),
+        .C_MACS(C_MACS), .C_MEDIAN_STYLE(C_MEDIAN_STYLE), .C_MEM_STYLE(C_MEM_STYLE)
+    ) dut (
+        .FSL_Clk(clk), .FSL_Rst(rst),
+        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data),
+        .FSL_S_Control(s_control), .FSL_S_Exists(s_exists),
+        .FSL_M_Clk(1'b0), .FSL_M_Write(m_write), .FSL_M_Data(m_data),
+        .FSL_M_Control(m_control), .FSL_M_Full(m_full));
+
+    // ------------------------------------------------------------------ model
+    // output length of mode 3: [cA_J, cD_J, ..., cD_1], L_j = floor((L_{j-1} + 9) / 2)
+    function integer coef_words(input integer levels);
+        integer j, len, sum;
+        begin
+            len = C_WINDOW;
+            sum = 0;
+            for (j = 1; j <= 5; j = j + 1) begin
+                if (j <= levels) begin
+                    len = (len + 9) / 2;
+                    sum = sum + len;
+                end
+            end
+            coef_words = sum + len;
+        end
+    endfunction
+
+    localparam [10:0] N_WIN = C_WINDOW[10:0];
+
+    wire        push     = dut.u_out.u_fifo.wr_en;
+    wire [32:0] din      = dut.u_out.u_fifo.din;
+    wire        push_dat = push && !din[32];
+    wire        push_st  = push && din[32];
+
+    wire [2:0] h_levels = s_data[2:0];
+    wire [1:0] h_mode   = s_data[5:4];
+    wire       h_bad    = (h_levels == 3'd0) || (h_levels > C_MAX_LEVELS[2:0]) ||
+                          s_data[3] || (s_data[7:6] != 2'b00);
+    reg  [10:0] h_exp;
+    always @(*) begin
+        h_exp = N_WIN;
+        if (h_bad) begin
+            h_exp = 11'd0;
+        end else if (h_mode == 2'd3) begin
+            h_exp = coef_words(1);
+            if (h_levels == 3'd2) h_exp = coef_words(2);
+            if (h_levels == 3'd3) h_exp = coef_words(3);
+            if (h_levels == 3'd4) h_exp = coef_words(4);
+            if (h_levels == 3'd5) h_exp = coef_words(5);
+        end
+    end
+
+    reg         f_init = 1'b0;
+    reg         f_rst_past = 1'b0;
+    reg         f_open = 1'b0;
+    reg         f_pend = 1'b0;
+    reg  [10:0] f_cnt = 11'd0;
+    reg  [10:0] f_exp = 11'd0;
+    reg  [10:0] f_push = 11'd0;
+    reg         f_bad = 1'b0;
+    reg  [7:0]  f_tag = 8'd0;
+    reg  [9:0]  f_wait = 10'd0;
+    reg         f_done = 1'b0;
+    reg         f_trunc_rep = 1'b0;
+    reg         f_bad_rep = 1'b0;
+    reg         f_held = 1'b0;
+
+    wire rd     = s_read;
+    wire f_hdr  = rd && s_control;
+    wire f_smp  = rd && !s_control && f_open;
+
+    always @(*) if (!f_init) assume (rst);
+    always @(*) if (F_ZERO_DATA != 0) assume (s_control || s_data == 32'd0);
+
+    always @(posedge clk) begin
+        f_rst_past <= rst;
+        if (rst) begin
+            f_init <= 1'b1;
+            f_open <= 1'b0;
+            f_pend <= 1'b0;
+            f_cnt  <= 11'd0;
+            f_push <= 11'd0;
+            f_wait <= 10'd0;
+        end else begin
+            if (f_hdr) begin
+                f_open <= 1'b1;
+                f_cnt  <= 11'd0;
+                f_bad  <= h_bad;
+                f_tag  <= s_data[15:8];
+                f_exp  <= h_exp;
+                f_push <= 11'd0;
+            end else if (f_smp) begin
+                f_cnt <= f_cnt + 11'd1;
+                if (f_cnt == N_WIN - 11'd1) begin
+                    f_open <= 1'b0;
+                    f_pend <= 1'b1;
+                end
+            end
+            if (push_dat) f_push <= f_push + 11'd1;
+            if (push_st) begin
+                f_open <= 1'b0;
+                f_pend <= 1'b0;
+            end
+            if (push_st || !(f_pend || (f_open && s_exists && s_control))) begin
+                f_wait <= 10'd0;
+            end else if (!m_full && f_wait != 10'h3FF) begin
+                f_wait <= f_wait + 10'd1;
+            end
+        end
+        if (f_init && !rst) begin
+            if (push_st && f_pend) f_done <= 1'b1;
+            if (push_st && din[18]) f_trunc_rep <= 1'b1;
+            if (push_st && din[17] && f_pend) f_bad_rep <= 1'b1;
+            if (m_full && dut.u_out.exists) f_held <= 1'b1;
+        end
+    end
+
+    // ------------------------------------------------------------------ properties
+    always @(*) if (f_init) begin
+        if (s_read) assert (s_exists);
+        if (m_write) assert (!m_full);
+        if (f_hdr) assert (!f_open && !f_pend);
+        if (f_pend) assert (!s_read);
+        if (push_dat) assert (f_pend && !f_bad);
+        if (push_st) begin
+            assert (f_open || f_pend);
+            assert (din[15:8] == f_tag && din[17] == f_bad);
+            assert (din[31:19] == 13'd0 && din[7:0] == 8'd0);
+            assert (din[18] == f_open);
+            if (f_open) assert (s_exists && s_control && !s_read);
+        end
+        assert (!(f_open && f_pend));
+        if (f_open) assert (f_cnt < N_WIN);
+        if (f_rst_past) begin
+            assert (s_read == s_exists);
+            assert (!m_write && !push);
+        end
+        if (F_LIVE != 0) begin
+            if (push_dat) assert (f_push < f_exp);
+            if (push_st && f_pend) assert (f_push == f_exp);
+            assert (f_wait <= F_BOUND[9:0]);
+        end
+    end
+
+    // ------------------------------------------------------------------ invariants
+    // the frame state machine's state is the model's; between frames the passes are idle
+    localparam [3:0] S_IDLE = 4'd0, S_RECV = 4'd1, S_DISCARD = 4'd2, S_DUMP = 4'd9,
+                     S_STATUS = 4'd10;
+    wire [3:0] fsm = dut.u_frame.state_q;
+    wire       between = (fsm == S_IDLE || fsm == S_RECV || fsm == S_DISCARD);
+    always @(*) if (f_init) begin
+        assert (fsm <= 4'd10 && fsm != 4'd4);
+        assert ((fsm == S_RECV || fsm == S_DISCARD) == f_open);
+        assert (!between == f_pend);
+        if (f_open) begin
+            assert (dut.u_frame.cnt_q == f_cnt);
+            assert ((fsm == S_DISCARD) == f_bad);
+        end
+        if (f_open || f_pend) begin
+            assert (dut.u_frame.bad_q == f_bad && dut.u_frame.tag_q == f_tag);
+        end
+        if (between || fsm == S_STATUS) begin
+            assert (dut.rd_idle && dut.feed_idle && !dut.mac_busy);
+        end
+        if (!between && fsm != S_STATUS) assert (!dut.u_frame.bad_q);
+        if (fsm == S_DUMP) assert (dut.feed_idle && !dut.mac_busy);
+    end
+
+    // ------------------------------------------------------------------ covers
+    always @(*) if (f_init && !rst) begin
+        if (F_DEEP != 0) begin
+            cover (f_done);
+            cover (f_trunc_rep && f_done);
+            cover (f_held && f_done);
+        end else begin
+            cover (f_trunc_rep);
+            cover (f_bad_rep);
+        end
+    end
+
+endmodule
