@@ -150,6 +150,41 @@ MUTANTS = [
         "trunc    = 1'b0;",
         "truncated frame not reported (no status word, the next header read)",
     ),
+    Mutant(
+        "axis_fsl_bridge:f0_prove",
+        "hdl/axi/axis_fsl_bridge.v",
+        "wire push = fsl_m_write && (count_q != 2'd2);",
+        "wire push = fsl_m_write;",
+        "a kernel write while the output buffer is full overwrites a buffered word",
+    ),
+    Mutant(
+        "axis_fsl_bridge:f1_prove",
+        "hdl/axi/axis_fsl_bridge.v",
+        "first_q <= s_axis_tlast;",
+        "first_q <= 1'b0;",
+        "packet framing: only the first frame after reset gets control = 1",
+    ),
+    Mutant(
+        "axi_faces:matinv_prove",
+        "hdl/axi/axis_fsl_bridge.v",
+        "assign m_axis_tvalid = (count_q != 2'd0);",
+        "assign m_axis_tvalid = (count_q != 2'd0) && m_axis_tready;",
+        "TVALID depends on TREADY (dropped while the word waits)",
+    ),
+    Mutant(
+        "axi_faces:dwt_prove",
+        "hdl/axi/axis_fsl_bridge.v",
+        "assign m_axis_tdata  = buf0_q[31:0];",
+        "assign m_axis_tdata  = (count_q == 2'd2) ? buf1_q[31:0] : buf0_q[31:0];",
+        "TDATA changes while TVALID waits for TREADY",
+    ),
+    Mutant(
+        "axi_faces:uart_prove",
+        "hdl/axi/axi_uart_buffered.v",
+        "wire rd_req = s_axi_arvalid && !rvalid_q;",
+        "wire rd_req = s_axi_arvalid;",
+        "AXI4-Lite read taken while its response waits (RDATA changes, a response lost)",
+    ),
 ]
 
 
