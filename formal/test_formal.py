@@ -167,9 +167,9 @@ MUTANTS = [
     Mutant(
         "axi_faces:matinv_prove",
         "hdl/axi/axis_fsl_bridge.v",
-        "assign m_axis_tvalid = (count_q != 2'd0);",
-        "assign m_axis_tvalid = (count_q != 2'd0) && m_axis_tready;",
-        "TVALID depends on TREADY (dropped while the word waits)",
+        "wire pop  = m_axis_tready && (count_q != 2'd0);",
+        "wire pop  = (count_q != 2'd0);",
+        "a word leaves without TREADY (TVALID / TDATA change while waiting)",
     ),
     Mutant(
         "axi_faces:dwt_prove",

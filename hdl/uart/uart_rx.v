@@ -8,9 +8,12 @@
 // line must stay low for more than half a bit (samples 7 and 8 at least) to start a
 // frame. The frame ends at the vote of the stop bit (sample 9 of it); if that sample
 // is already 0 it is sample 0 of the next start bit, so a continuous stream from a fast
-// sender keeps its timing. Tolerance of the sender's baud rate (continuous stream,
-// majority of 2 of 3 samples inside each bit): 8N1 / 7O1 (10-bit frames) -5.3% to
-// +4.6%, 11-bit frames -4.8% to +4.1%; the bench tests +-3% and +-4%.
+// sender keeps its timing. Tolerance of the sender's baud rate: for 8N1 the range
+// that formal/uart_rx.sby proves for any data and start phase (frames one bit time
+// apart or more), -5.86 % to +4.30 % (its F_RATE_MIN, F_RATE_MAX, in 1/256 steps; a
+// sender 4.69 % fast fails: the votes of the last data bit land in the stop bit).
+// 7E1 and 7O1 frames have the same bit count and vote points; 11-bit frames drift one
+// bit longer and have less margin (not proven). The bench tests +-3 % and +-4 %.
 //
 // Result of a frame, one clock pulse at the stop bit's vote:
 //   - stop bit 1: valid (data on data_q); parity_err with it when the parity bit is
