@@ -12,6 +12,8 @@
 `timescale 1ns / 1ps
 `default_nettype none
 
+// the results are left undriven on purpose (free in the proof)
+/* verilator lint_off UNDRIVEN */
 module dwt_mac #(
     // multipliers (products per cycle)
     parameter integer C_MACS = 10,
@@ -138,5 +140,6 @@ module dwt_mac #(
     assign busy      = v1_q || vp_q || v2_q || vt_busy || v3_q || v4_q;
 
 endmodule
+/* verilator lint_on UNDRIVEN */
 
 `resetall
