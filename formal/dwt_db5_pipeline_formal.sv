@@ -30,7 +30,7 @@
 // which this proof deliberately does not constrain, so they are checked to a bound.
 // Covers (F_DEEP = 1): an output frame completed, a truncated frame reported, the output
 // link full with a word waiting; (F_DEEP = 0) a truncated frame's status word, a bad
-// header's frame consumed.
+// header's frame consumed and answered, the output link full with a word waiting.
 
 `default_nettype none
 
@@ -237,6 +237,7 @@ module dwt_db5_pipeline_formal #(
         end else begin
             cover (f_trunc_rep);
             cover (f_bad_rep);
+            cover (f_held);
         end
     end
 
