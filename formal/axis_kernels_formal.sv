@@ -52,11 +52,9 @@ module axis_matinv6x6_formal #(
     // the bridge's occupancy bound (proven in axis_fsl_bridge.sby), for the induction
     always @(*) if (f_init && aresetn) assert (dut.u_bridge.count_q <= 2'd2);
 
-    // (the input stalls only while a frame is computed: over 70 clocks, beyond a cover)
-    always @(*) if (f_init && aresetn) begin
-        cover (s_xfer && s_tlast);
-        cover (s_xfer && dut.u_bridge.first_q && !s_tlast);
-    end
+    // no cover task: matinv6x6's first output word is over 100 clocks deep (the stream
+    // rules are exercised by axis_fsl_bridge's covers and the DWT face's)
+    wire unused_xfer = s_xfer ^ m_xfer;
 
 endmodule
 
