@@ -26,8 +26,9 @@
 // With F_LIVE = 1 (a bounded check, not induction): a complete frame is answered within
 // F_BOUND clocks with FSL_M_Full = 0 (the answer's progress depends on the pipeline,
 // which this proof deliberately does not constrain).
-// Covers: a frame completed (its status word written), a truncated frame reported (a
-// status word with a nonzero discard count), a write held off by FSL_M_Full.
+// Covers (F_DEEP = 1, over 140 clocks deep): a frame completed (its status word
+// written), a truncated frame reported (a status word with a nonzero discard count), a
+// write held off by FSL_M_Full; (F_DEEP = 0) a restart and a stray run counted.
 
 `default_nettype none
 
