@@ -52,7 +52,7 @@ module axis_matinv6x6_formal #(
     // the bridge's occupancy bound (proven in axis_fsl_bridge.sby), for the induction
     always @(*) if (f_init && aresetn) assert (dut.u_bridge.count_q <= 2'd2);
 
-    // no cover task: matinv6x6's first output word is over 100 clocks deep (the stream
+    // no cover task: matinv6x6's first output word is a whole frame deep (the stream
     // rules are exercised by axis_fsl_bridge's covers and the DWT face's)
     wire unused_xfer = s_xfer ^ m_xfer;
 

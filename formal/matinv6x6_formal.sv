@@ -26,7 +26,7 @@
 // With F_LIVE = 1 (a bounded check, not induction): a complete frame is answered within
 // F_BOUND clocks with FSL_M_Full = 0 (the answer's progress depends on the pipeline,
 // which this proof deliberately does not constrain).
-// Covers (F_DEEP = 1, over 140 clocks deep): a frame completed (its status word
+// Covers (F_DEEP = 1, a whole frame deep): a frame completed (its status word
 // written), a truncated frame reported (a status word with a nonzero discard count), a
 // write held off by FSL_M_Full; (F_DEEP = 0) a restart and a stray run counted.
 
@@ -198,7 +198,7 @@ module matinv6x6_formal #(
     end
 
     // ------------------------------------------------------------------ covers
-    // F_DEEP = 1: the covers of a whole frame (over 140 clocks); 0: those of the input
+    // F_DEEP = 1: the covers of a whole frame; 0: those of the input
     // side, reached in a few clocks (a restart counted, a stray run counted once)
     always @(*) if (f_init && !rst) begin
         if (F_DEEP != 0) begin
