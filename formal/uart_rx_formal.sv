@@ -186,7 +186,9 @@ module uart_rx_formal #(
     end
 
     // ------------------------------------------------------------------ covers
-    always @(posedge clk) begin
+    // (not in the reset clock or the one after it: the receiver's state is free before
+    // its first reset, which made a valid there reachable in step 1)
+    always @(*) if (f_init && !rst && !f_rst_past) begin
         cover (valid && f_rate == F_RATE_MIN);
         cover (valid && f_rate == F_RATE_MAX);
         cover (f_frames == 2'd1 && start);           // a second frame after the first
