@@ -147,7 +147,7 @@ module matinv6x6_formal #(
         if (f_init && !rst) begin
             if (st_wr) f_done <= 1'b1;
             if (st_wr && m_data[15:8] != 8'd0) f_trunc_rep <= 1'b1;
-            if (m_full && dut.u_tx.out_on && (dut.u_tx.st_q || dut.u_tx.rd_ok_q)) begin
+            if (m_full && dut.u_tx.cnt_q != 3'd0) begin
                 f_held <= 1'b1;
             end
         end
@@ -181,6 +181,29 @@ module matinv6x6_formal #(
     wire [1:0] rx_state = dut.u_rx.fstate_q;
     wire [5:0] rx_pos   = 6'd6 * {3'd0, dut.u_rx.row_q} + {3'd0, dut.u_rx.col_q};
     wire [5:0] tx_pos   = 6'd6 * {3'd0, dut.u_tx.i_q} + {3'd0, dut.u_tx.j_q};
+    // the transmitter reads ahead: words f_out .. f_out + cnt - 1 are queued (the head
+    // first), then the read register's word (v2), then the memory read's (v1); word 36
+    // is the status word. tx_iss: words read so far.
+    wire [5:0] tx_iss   = tx_pos + {5'd0, dut.u_tx.done_q};
+    wire [5:0] tx_fly   = {3'd0, dut.u_tx.cnt_q} + {5'd0, dut.u_tx.v2_q} + {5'd0, dut.u_tx.v1_q};
+    wire [5:0] tx_w2    = f_out + {3'd0, dut.u_tx.cnt_q};
+    wire [5:0] tx_w1    = tx_w2 + {5'd0, dut.u_tx.v2_q};
+    reg        f_qok;
+    always @(*) begin : queue_ok
+        integer k;
+        reg [1:0] a;
+        f_qok = 1'b1;
+        for (k = 0; k < 4; k = k + 1) begin
+            a = dut.u_tx.rp_q + k[1:0];
+            if (k < dut.u_tx.cnt_q) begin
+                if (dut.u_tx.qc_q[a] != (f_out + k[5:0] == N_DATA)) f_qok = 1'b0;
+                if (dut.u_tx.qc_q[a] && (dut.u_tx.qd_q[a][15:8] != f_disc ||
+                    dut.u_tx.qd_q[a][31:16] != 16'd0 || dut.u_tx.qd_q[a][7:3] != 5'd0)) begin
+                    f_qok = 1'b0;
+                end
+            end
+        end
+    end
     always @(*) if (f_init) begin
         assert (rx_state != 2'd3);
         assert ((rx_state == 2'd1) == f_open);
@@ -192,9 +215,24 @@ module matinv6x6_formal #(
         assert (dut.u_tx.j_q <= 3'd5);
         assert (dut.u_tx.st_q == (dut.u_tx.i_q == 3'd6));
         if (dut.u_tx.i_q == 3'd6) assert (dut.u_tx.j_q == 3'd0);
-        if (dut.u_tx.out_on) assert (tx_pos == f_out);
-        else assert (f_out == 6'd0);
-        if (f_pend && !dut.u_tx.out_on) assert (tx_pos == 6'd0 && !dut.u_tx.st_q);
+        if (dut.u_tx.done_q) assert (dut.u_tx.st_q);
+        assert (dut.u_tx.cnt_q <= 3'd4);
+        assert (tx_fly <= 6'd4);
+        assert (dut.u_tx.wp_q == dut.u_tx.rp_q + dut.u_tx.cnt_q[1:0]);
+        if (dut.u_tx.out_on) begin
+            assert (tx_iss == f_out + tx_fly);
+            assert (f_qok);
+            if (dut.u_tx.v2_q) assert (dut.u_tx.s2_q == (tx_w2 == N_DATA));
+            if (dut.u_tx.v1_q) assert (dut.u_tx.s1_q == (tx_w1 == N_DATA));
+        end else begin
+            assert (f_out == 6'd0);
+        end
+        if (!dut.u_tx.out_on) begin
+            assert (dut.u_tx.cnt_q == 3'd0 && !dut.u_tx.v1_q && !dut.u_tx.v2_q);
+        end
+        if (f_pend && !dut.u_tx.out_on) begin
+            assert (tx_pos == 6'd0 && !dut.u_tx.st_q && !dut.u_tx.done_q);
+        end
     end
 
     // ------------------------------------------------------------------ covers

@@ -139,9 +139,9 @@ MUTANTS = [
     Mutant(
         "matinv6x6:frame_prove",
         "hdl/matinv/matinv_frame_tx.v",
-        "wire       at_end  = take && i_q == IDX_LAST && j_q == IDX_LAST;",
-        "wire       at_end  = take && i_q == IDX_LAST && j_q == 3'd4;",
-        "output frame one data word short (status word after 35 words)",
+        "                st_d = (i_q == IDX_LAST);",
+        "                st_d = (i_q == 3'd4);",
+        "output frame a row short (status word after 30 data words)",
     ),
     Mutant(
         "dwt_db5_pipeline:frame_prove",
