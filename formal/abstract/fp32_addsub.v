@@ -14,7 +14,7 @@
 /* verilator lint_off UNDRIVEN */
 module fp32_addsub #(
     // pipeline depth in clocks, 1 to 6
-    parameter integer C_LATENCY = 5
+    parameter integer C_LATENCY = 6
 ) (
     input  wire        clk,
     input  wire        rst,

@@ -17,7 +17,7 @@ module fp32_div #(
     // quotient bits per clock: 1, 2 or 4
     parameter integer C_RADIX_BITS = 2,
     // clocks from acceptance to result: ceil(26 / C_RADIX_BITS) + 2 .. + 5
-    parameter integer C_LATENCY = (26 + C_RADIX_BITS - 1) / C_RADIX_BITS + 3
+    parameter integer C_LATENCY = (26 + C_RADIX_BITS - 1) / C_RADIX_BITS + 5
 ) (
     input  wire        clk,
     input  wire        rst,

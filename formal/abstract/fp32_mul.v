@@ -14,7 +14,7 @@
 /* verilator lint_off UNDRIVEN */
 module fp32_mul #(
     // pipeline depth in clocks, 1 to 7
-    parameter integer C_LATENCY = 4
+    parameter integer C_LATENCY = 7
 ) (
     input  wire        clk,
     input  wire        rst,

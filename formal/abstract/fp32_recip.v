@@ -17,7 +17,7 @@ module fp32_recip #(
     // quotient bits per clock: 1, 2 or 4
     parameter integer C_RADIX_BITS = 2,
     // clocks from acceptance to result: ceil(27 / C_RADIX_BITS) + 2 or + 3
-    parameter integer C_LATENCY = 16
+    parameter integer C_LATENCY = 17
 ) (
     input  wire        clk,
     input  wire        rst,
