@@ -175,6 +175,7 @@ module dwt_db5_pipeline #(
     wire            med_busy, med_rd_req;
     wire [MW-1:0]   med_rd_idx;
     wire [W-1:0]    thr_data, q_word;
+    wire            thr_push;
     wire [HW-1:0]   thr_coef;
     wire [AW-1:0]   thr_bias;
     // feed and MAC array
@@ -286,7 +287,8 @@ module dwt_db5_pipeline #(
         .med_rd_req(med_rd_req), .med_rd_idx(med_rd_idx), .med_rd_valid(w_med),
         .thr_data(thr_data), .thr_coef(thr_coef), .thr_bias(thr_bias),
         .res_thr(mac_valid && res_kind == K_THR), .res_lvl(res_addr[2:0]), .res_acc(mac_acc),
-        .rd_word(rd_word_q), .rd_thr(w_thr), .q_word(q_word)
+        .rd_word(rd_word_q), .rd_q(w_queue), .rd_thr(w_thr), .q_push(thr_push),
+        .q_word(q_word)
     );
 
     dwt_feed #(
@@ -303,7 +305,8 @@ module dwt_db5_pipeline #(
         .ana_start(ana_start), .syn_start(syn_start), .start_lvl(start_lvl), .mode(mode),
         .thr_issue(thr_issue), .thr_lvl(lvl), .thr_data(thr_data), .thr_coef(thr_coef),
         .thr_bias(thr_bias),
-        .q_inflight(q_inflight), .q_push(w_queue), .q_word(q_word), .q_room(q_room), .idle(feed_idle),
+        .q_inflight(q_inflight), .q_staged(w_queue), .q_push(thr_push), .q_word(q_word),
+        .q_room(q_room), .idle(feed_idle),
         .op_valid(op_valid), .op_first(op_first), .op_last(op_last), .op_data(op_data),
         .op_coef(op_coef), .op_bias(op_bias), .op_tag(op_tag)
     );

@@ -1,5 +1,5 @@
 // Filter-bank feed of dwt_db5_pipeline: turns the reader's word stream into the MAC
-// array's operations. Words enter a 4-word queue; a 10-word window shifts by two words
+// array's operations. Words enter an 8-word queue; a 10-word window shifts by two words
 // per window step; per window two dot products of 10 taps, each in P = 10 / C_MACS
 // phases of C_MACS products: analysis (w[e] = x[2o-8+e]) cA with h[9-e] and cD with
 // g[9-e]; synthesis (interleaved window cA[m], cD[m], ..., cA[m+4], cD[m+4]) the even
@@ -50,7 +50,8 @@ module dwt_feed #(
     input  wire [C_DATA_WIDTH+28:0]        thr_bias,
 
     // queue
-    input  wire                            q_inflight,   // a word on its way to q_push
+    input  wire                            q_inflight,   // a word on its way to q_push: in the RAM
+    input  wire                            q_staged,     // ... in the threshold stage
     input  wire                            q_push,
     input  wire [C_DATA_WIDTH+10:0]        q_word,
     output wire                            q_room,
@@ -147,15 +148,21 @@ module dwt_feed #(
     endfunction
 
     // ---------------------------------------------------------------- queue
-    reg  [2:0]   q_cnt_q;
-    reg  [1:0]   q_rp_q, q_wp_q;
-    reg  [W-1:0] q_mem [0:3];
-    reg          pop2;
+    // QD words: a word read now arrives three cycles later (RAM, its output register,
+    // the threshold stage), so a one-word-per-cycle stream keeps three words on the
+    // way and needs room for two more beside a window step's pair
+    localparam integer QD = 8;
+    localparam integer QP = 3;              // pointer bits
+    reg  [QP:0]   q_cnt_q;
+    reg  [QP-1:0] q_rp_q, q_wp_q;
+    reg  [W-1:0]  q_mem [0:QD-1];
+    reg           pop2;
 
-    // words after this cycle, and the one on its way: room for the word read now,
-    // which arrives two cycles later
-    wire [3:0]   q_after = {1'b0, q_cnt_q} + {3'd0, q_push} - (pop2 ? 4'd2 : 4'd0);
-    wire [3:0]   q_held  = q_after + {3'd0, q_inflight};
+    // words after this cycle, and the ones on their way: room for the word read now
+    wire [QP+1:0] q_after = {1'b0, q_cnt_q} + {{(QP+1){1'b0}}, q_push} -
+                            (pop2 ? 5'd2 : 5'd0);
+    wire [QP+1:0] q_held  = q_after + {{(QP+1){1'b0}}, q_inflight} +
+                            {{(QP+1){1'b0}}, q_staged};
 
     always @(posedge clk) begin
         if (adv && q_push) begin
@@ -165,21 +172,21 @@ module dwt_feed #(
 
     always @(posedge clk) begin
         if (rst) begin
-            q_cnt_q <= 3'd0;
-            q_rp_q  <= 2'd0;
-            q_wp_q  <= 2'd0;
+            q_cnt_q <= {(QP+1){1'b0}};
+            q_rp_q  <= {QP{1'b0}};
+            q_wp_q  <= {QP{1'b0}};
         end else if (adv) begin
-            q_cnt_q <= q_after[2:0];
-            q_rp_q  <= q_rp_q + (pop2 ? 2'd2 : 2'd0);
-            q_wp_q  <= q_wp_q + {1'b0, q_push};
+            q_cnt_q <= q_after[QP:0];
+            q_rp_q  <= q_rp_q + (pop2 ? 3'd2 : 3'd0);
+            q_wp_q  <= q_wp_q + {{(QP-1){1'b0}}, q_push};
         end
     end
 
     wire [W-1:0] q_head0 = q_mem[q_rp_q];
     wire [W-1:0] q_head1 = q_mem[q_rp_q + 1'b1];
-    wire         q_two   = (q_cnt_q >= 3'd2);
+    wire         q_two   = (q_cnt_q >= 4'd2);
 
-    assign q_room = (q_held < 4'd4);
+    assign q_room = (q_held < QD[QP+1:0]);
 
     // ---------------------------------------------------------------- sequencer
     // per pass: 5 double shifts fill the window, then per window 2 dot products of P

@@ -5,14 +5,14 @@
 // K_j = round(sqrt(2 ln(N / 2^j)) / 0.6745 * 2^14) computed at elaboration (0 where
 // N <= 2^j), is formed on multiplier 0 of the MAC array (thr_* is that operation) and
 // stored per level in a small RAM; a synthesis of level j loads T_j and thresholds
-// each cD_j word on its way from the RAM to the feed's queue, soft (sign(v) (|v| -
+// each cD_j word on its way from the RAM to the feed's queue (one registered stage), soft (sign(v) (|v| -
 // T_j) where |v| > T_j, else 0) or hard (v where |v| > T_j, else 0). Arithmetic and
 // word formats: docs/design.md §4.2.
 //
 // Interface: the frame's mode and levels; median start / busy and its data (loads or
 // reads); the T_j operation for the MAC array and its result (res_thr with the level
-// in res_lvl); the RAM's output word with its thresholding flag, and the word for the
-// queue. Every register advances only when adv = 1.
+// in res_lvl); the RAM's output word with its flags (for the queue, to be thresholded),
+// and the word for the queue one cycle later (q_push, q_word). Every register advances only when adv = 1.
 
 `resetall
 `timescale 1ns / 1ps
@@ -61,7 +61,9 @@ module dwt_threshold #(
 
     // words from the RAM to the queue
     input  wire [C_DATA_WIDTH+10:0] rd_word,
-    input  wire                    rd_thr,       // a cD word of the synthesis
+    input  wire                    rd_q,         // a word for the queue ...
+    input  wire                    rd_thr,       // ... a cD word of the synthesis
+    output wire                    q_push,       // one cycle later: into the queue
     output reg  [C_DATA_WIDTH+10:0] q_word
 );
 
@@ -188,23 +190,51 @@ module dwt_threshold #(
 
     // ---------------------------------------------------------------- soft / hard
     // |v| > T as v > T or v < -T (T >= 0): two compares beside the two sums, no
-    // magnitude in front of them
+    // magnitude in front of them. -T_j is registered (T_j is read at the synthesis'
+    // start, its first cD word comes four cycles later); the compares and sums of a
+    // word are registered, the choice among them is made in the next cycle (q_word,
+    // with q_push one cycle after rd_q).
+    reg  [W-1:0]        t_neg_q;
+    reg  [W-1:0]        sub_q, add_q, word_q;
+    reg                 above_q, below_q, thr_q;
+    reg                 push_q;
+
     wire signed [W-1:0] v     = rd_word;
     wire signed [W-1:0] t_pos = t_cur;
-    wire signed [W-1:0] t_neg = -t_cur;
+    wire signed [W-1:0] t_neg = t_neg_q;
     wire                above = v > t_pos;
     wire                below = v < t_neg;
-    wire [W-1:0]        v_sub = rd_word - t_cur;
-    wire [W-1:0]        v_add = rd_word + t_cur;
+
+    always @(posedge clk) begin
+        if (adv) begin
+            t_neg_q <= -t_cur;
+            sub_q   <= rd_word - t_cur;
+            add_q   <= rd_word + t_cur;
+            word_q  <= rd_word;
+            above_q <= above;
+            below_q <= below;
+            thr_q   <= rd_thr;
+        end
+    end
+
+    always @(posedge clk) begin
+        if (rst) begin
+            push_q <= 1'b0;
+        end else if (adv) begin
+            push_q <= rd_q;
+        end
+    end
+
+    assign q_push = push_q;
 
     always @* begin
-        q_word = rd_word;
-        if (rd_thr) begin
+        q_word = word_q;
+        if (thr_q) begin
             case (mode)
-                MODE_SOFT: q_word = above ? v_sub : below ? v_add : {W{1'b0}};
-                MODE_HARD: q_word = (above || below) ? rd_word : {W{1'b0}};
-                MODE_NONE: q_word = rd_word;
-                default:   q_word = rd_word;
+                MODE_SOFT: q_word = above_q ? sub_q : below_q ? add_q : {W{1'b0}};
+                MODE_HARD: q_word = (above_q || below_q) ? word_q : {W{1'b0}};
+                MODE_NONE: q_word = word_q;
+                default:   q_word = word_q;
             endcase
         end
     end
