@@ -158,11 +158,12 @@ module dwt_feed #(
     reg  [W-1:0]  q_mem [0:QD-1];
     reg           pop2;
 
-    // words after this cycle, and the ones on their way: room for the word read now
-    wire [QP+1:0] q_after = {1'b0, q_cnt_q} + {{(QP+1){1'b0}}, q_push} -
-                            (pop2 ? 5'd2 : 5'd0);
-    wire [QP+1:0] q_held  = q_after + {{(QP+1){1'b0}}, q_inflight} +
-                            {{(QP+1){1'b0}}, q_staged};
+    // words after this cycle; the words held and on their way, counted before this
+    // cycle's pop (from registers only, off the sequencer's path): room for the word
+    // read now
+    wire [QP:0]   q_after = q_cnt_q + {{QP{1'b0}}, q_push} - (pop2 ? 4'd2 : 4'd0);
+    wire [QP+1:0] q_held  = {1'b0, q_cnt_q} + {{(QP+1){1'b0}}, q_push} +
+                            {{(QP+1){1'b0}}, q_inflight} + {{(QP+1){1'b0}}, q_staged};
 
     always @(posedge clk) begin
         if (adv && q_push) begin
@@ -176,7 +177,7 @@ module dwt_feed #(
             q_rp_q  <= {QP{1'b0}};
             q_wp_q  <= {QP{1'b0}};
         end else if (adv) begin
-            q_cnt_q <= q_after[QP:0];
+            q_cnt_q <= q_after;
             q_rp_q  <= q_rp_q + (pop2 ? 3'd2 : 3'd0);
             q_wp_q  <= q_wp_q + {{(QP-1){1'b0}}, q_push};
         end

@@ -67,7 +67,8 @@ module dwt_median_ser #(
     reg [C_BITS-1:0] above_q, above_d;   // the bits above it
     reg [C_BITS-1:0] pref0_q, pref1_q, pref0_d, pref1_d;
     reg [C_IW-1:0]   k0_q, k1_q, k0_d, k1_d;
-    reg [C_IW-1:0]   z0_q, z1_q, z0_d, z1_d;
+    // rank minus the zeros counted so far in this pass (negative: the answer has a 0)
+    reg [C_IW:0]     dk0_q, dk1_q, dk0_d, dk1_d;
 
     reg              gap_q, gap_d;       // no read this cycle: a pass was just issued
     // stage 2: the arriving value's tests, registered
@@ -83,9 +84,9 @@ module dwt_median_ser #(
     wire              cand0 = ((rd_mag ^ pref0_q) & above_q) == {C_BITS{1'b0}};
     wire              cand1 = ((rd_mag ^ pref1_q) & above_q) == {C_BITS{1'b0}};
     wire              alast = (ai_q == n_q - 1'b1);
-    // stage 2: the counts and, after the last value of a pass, its bit
-    wire [C_IW-1:0]   z0n   = z0_q + {{(C_IW-1){1'b0}}, tz0_q};
-    wire [C_IW-1:0]   z1n   = z1_q + {{(C_IW-1){1'b0}}, tz1_q};
+    // stage 2: the counts and, after the last value of a pass, its bit: k >= zeros
+    wire [C_IW:0]     dk0n  = dk0_q - {{C_IW{1'b0}}, tz0_q};
+    wire [C_IW:0]     dk1n  = dk1_q - {{C_IW{1'b0}}, tz1_q};
 
     always @* begin
         busy_d  = busy_q;
@@ -99,8 +100,8 @@ module dwt_median_ser #(
         pref1_d = pref1_q;
         k0_d    = k0_q;
         k1_d    = k1_q;
-        z0_d    = z0_q;
-        z1_d    = z1_q;
+        dk0_d   = dk0_q;
+        dk1_d   = dk1_q;
         gap_d   = 1'b0;
         if (!busy_q) begin
             if (start) begin
@@ -115,8 +116,8 @@ module dwt_median_ser #(
                 pref1_d = {C_BITS{1'b0}};
                 k0_d    = (count - 1'b1) >> 1;
                 k1_d    = count >> 1;
-                z0_d    = {C_IW{1'b0}};
-                z1_d    = {C_IW{1'b0}};
+                dk0_d   = {1'b0, (count - 1'b1) >> 1};
+                dk1_d   = {1'b0, count >> 1};
             end
         end else begin
             if (issue) begin
@@ -142,22 +143,23 @@ module dwt_median_ser #(
             if (tv_q) begin
                 if (tlast_q) begin
                     // last value of the pass: decide bit tbit_q of both answers
-                    if (k0_q >= z0n) begin
-                        k0_d    = k0_q - z0n;
+                    if (!dk0n[C_IW]) begin
+                        k0_d    = dk0n[C_IW-1:0];
                         pref0_d = pref0_q | tbit_q;
                     end
-                    if (k1_q >= z1n) begin
-                        k1_d    = k1_q - z1n;
+                    if (!dk1n[C_IW]) begin
+                        k1_d    = dk1n[C_IW-1:0];
                         pref1_d = pref1_q | tbit_q;
                     end
-                    z0_d = {C_IW{1'b0}};
-                    z1_d = {C_IW{1'b0}};
+                    // the next pass counts from the rank now decided
+                    dk0_d = dk0n[C_IW] ? {1'b0, k0_q} : dk0n;
+                    dk1_d = dk1n[C_IW] ? {1'b0, k1_q} : dk1n;
                     if (tbit_q[0]) begin
                         busy_d = 1'b0;
                     end
                 end else begin
-                    z0_d = z0n;
-                    z1_d = z1n;
+                    dk0_d = dk0n;
+                    dk1_d = dk1n;
                 end
             end
         end
@@ -175,8 +177,8 @@ module dwt_median_ser #(
             pref1_q <= pref1_d;
             k0_q    <= k0_d;
             k1_q    <= k1_d;
-            z0_q    <= z0_d;
-            z1_q    <= z1_d;
+            dk0_q   <= dk0_d;
+            dk1_q   <= dk1_d;
             tlast_q <= alast;
             tz0_q   <= cand0 && zero;
             tz1_q   <= cand1 && zero;

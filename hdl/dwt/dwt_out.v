@@ -2,7 +2,8 @@
 // mode-3 coefficient words, the status word; formats in docs/design.md §4.2) into a
 // 16-word first-word-fall-through FIFO (fifo_fwft) that drives the FSL master side,
 // and the core's advance signal (FSL back-pressure: when the FIFO holds 15 words of the
-// frame every register of the core holds).
+// frame every register of the core holds; adv is a register, formed from the FIFO's
+// next count).
 // - A final sample is the MAC result rounded once to an integer, (acc + 2^22) >>> 23,
 //   saturated to C_DATA_WIDTH bits (y_sat reports it for the status word).
 // - A mode-3 word is the coefficient rounded half up to C_COEF_FRAC fraction bits,
@@ -118,7 +119,7 @@ module dwt_out #(
     ) u_fifo (
         .clk(clk),
         .rst(rst),
-        .wr_en(adv && push),
+        .wr_en(adv_q && push),
         .din(push_word),
         .full(full),
         .rd_en(!m_full),
@@ -127,7 +128,20 @@ module dwt_out #(
         .count(count)
     );
 
-    assign adv       = (count < STALL);
+    // adv = (count < STALL), registered: formed from the count the FIFO will hold after
+    // this edge (no push beyond STALL: the FIFO is never full, every push is taken)
+    reg         adv_q;
+    wire [4:0]  count_next = count + {4'd0, adv_q && push} - {4'd0, exists && !m_full};
+
+    always @(posedge clk) begin
+        if (rst) begin
+            adv_q <= 1'b1;
+        end else begin
+            adv_q <= (count_next < STALL);
+        end
+    end
+
+    assign adv       = adv_q;
     assign m_write   = exists && !m_full;
     assign m_data    = head[31:0];
     assign m_control = head[32];

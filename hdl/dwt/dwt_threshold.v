@@ -141,7 +141,22 @@ module dwt_threshold #(
             // the read side is for the serial style only
             wire unused_par = ^{med_rd_valid, load_abs[F-3:0]};
         end else begin : g_med_ser
+            // the magnitude of a read, registered (one more cycle of read latency)
             wire [W-1:0] rd_abs = rd_word[W-1] ? -rd_word : rd_word;
+            reg  [B-1:0] mag_q;
+            reg          mag_v_q;
+            always @(posedge clk) begin
+                if (adv) begin
+                    mag_q <= rd_abs[W-2:F-2];
+                end
+            end
+            always @(posedge clk) begin
+                if (rst) begin
+                    mag_v_q <= 1'b0;
+                end else if (adv) begin
+                    mag_v_q <= med_rd_valid;
+                end
+            end
             dwt_median_ser #(
                 .C_BITS(B),
                 .C_MAXN(L1),
@@ -152,8 +167,8 @@ module dwt_threshold #(
                 .en(adv),
                 .rd_req(med_rd_req),
                 .rd_idx(med_rd_idx),
-                .rd_valid(med_rd_valid),
-                .rd_mag(rd_abs[W-2:F-2]),
+                .rd_valid(mag_v_q),
+                .rd_mag(mag_q),
                 .start(med_start),
                 .count(med_count),
                 .busy(med_busy),
