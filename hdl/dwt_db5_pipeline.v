@@ -249,11 +249,14 @@ module dwt_db5_pipeline #(
         .idle(rd_idle)
     );
 
-    // one write port: samples while a frame arrives, filter outputs afterwards
+    // one write port: samples while a frame arrives, filter outputs afterwards; a pass
+    // reads one region and writes others, and the words read while the reader is idle
+    // are not used: no read of a word at the edge that writes it (C_RW_CHECK = 0)
     ram_sdp #(
         .C_WIDTH(W),
         .C_DEPTH(DEPTH),
-        .C_MEM_STYLE(C_MEM_STYLE)
+        .C_MEM_STYLE(C_MEM_STYLE),
+        .C_RW_CHECK(0)
     ) u_ram (
         .clk(FSL_Clk),
         .wr_en(adv && (smp_we || res_ram)),

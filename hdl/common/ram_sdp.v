@@ -3,7 +3,10 @@
 // parameter instead of by copies that differ only in an attribute.
 //
 // Read: rd_data <= mem[rd_addr] at every edge with rd_en (read-first: a read of the
-// address written at the same edge returns the old word). Inferred by Yosys as RAMB16
+// address written at the same edge returns the old word). With C_RW_CHECK = 0 the
+// caller never uses a word read at the edge that writes its address (the word is
+// then undefined in the hardware, the old one in simulation), so synthesis adds no
+// collision logic around a block RAM (Yosys attribute no_rw_check). Inferred by Yosys as RAMB16
 // (block RAM) or as RAM16X1D LUT RAM plus an output register on xc3s.
 //
 // C_MEM_STYLE is the project's one memory-style parameter (docs/design.md §3): every
@@ -19,7 +22,10 @@ module ram_sdp #(
     // words
     parameter integer C_DEPTH     = 64,
     // 0 automatic (LUT RAM up to 32 words, block RAM above), 1 block RAM, 2 LUT RAM
-    parameter integer C_MEM_STYLE = 0
+    parameter integer C_MEM_STYLE = 0,
+    // 1: a read of the address written at the same edge returns the old word;
+    // 0: the caller does not use such a read (no collision logic)
+    parameter integer C_RW_CHECK  = 1
 ) (
     input  wire                       clk,
 
@@ -46,19 +52,39 @@ module ram_sdp #(
             $display("ram_sdp: C_MEM_STYLE = %0d, must be 0, 1 or 2", C_MEM_STYLE);
             $finish;
         end
-    end
-
-    (* ram_style = RAM_STYLE *)
-    reg [C_WIDTH-1:0] mem [0:C_DEPTH-1];
-
-    always @(posedge clk) begin
-        if (wr_en) begin
-            mem[wr_addr] <= wr_data;
-        end
-        if (rd_en) begin
-            rd_data <= mem[rd_addr];
+        if (C_RW_CHECK != 0 && C_RW_CHECK != 1) begin
+            $display("ram_sdp: C_RW_CHECK = %0d, must be 0 or 1", C_RW_CHECK);
+            $finish;
         end
     end
+
+    generate
+        if (C_RW_CHECK == 1) begin : g_rw
+            (* ram_style = RAM_STYLE *)
+            reg [C_WIDTH-1:0] mem [0:C_DEPTH-1];
+
+            always @(posedge clk) begin
+                if (wr_en) begin
+                    mem[wr_addr] <= wr_data;
+                end
+                if (rd_en) begin
+                    rd_data <= mem[rd_addr];
+                end
+            end
+        end else begin : g_norw
+            (* ram_style = RAM_STYLE, no_rw_check *)
+            reg [C_WIDTH-1:0] mem [0:C_DEPTH-1];
+
+            always @(posedge clk) begin
+                if (wr_en) begin
+                    mem[wr_addr] <= wr_data;
+                end
+                if (rd_en) begin
+                    rd_data <= mem[rd_addr];
+                end
+            end
+        end
+    endgenerate
 
 endmodule
 

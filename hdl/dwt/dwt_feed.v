@@ -135,6 +135,51 @@ module dwt_feed #(
         endcase
     endfunction
 
+    // per-level tables of the pass set-up, formed at elaboration (so no adder follows
+    // the level, which the frame machine decides in the same cycle): entry j of the
+    // analysis of level j (last window L_j - 1) and of the synthesis of level j (last
+    // window ceil(L_(j-1) / 2) - 1, L_(j-1) odd, the approximation base of level j - 1)
+    function [8*IW-1:0] tab_lwin_ana(input [8*IW-1:0] lens);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_lwin_ana[k*IW +: IW] = lens[k*IW +: IW] - 1'b1;
+            end
+        end
+    endfunction
+
+    function [8*IW-1:0] tab_lwin_syn(input [8*IW-1:0] lens);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_lwin_syn[k*IW +: IW] = ((lens[((k+7)%8)*IW +: IW] + 1'b1) >> 1) - 1'b1;
+            end
+        end
+    endfunction
+
+    function [7:0] tab_odd(input [8*IW-1:0] lens);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_odd[k] = lens[((k+7)%8)*IW];
+            end
+        end
+    endfunction
+
+    function [8*C_RA-1:0] tab_prev(input [8*C_RA-1:0] t);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_prev[k*C_RA +: C_RA] = t[((k+7)%8)*C_RA +: C_RA];
+            end
+        end
+    endfunction
+
+    localparam [8*IW-1:0]   LWIN_ANA = tab_lwin_ana(C_LENS);
+    localparam [8*IW-1:0]   LWIN_SYN = tab_lwin_syn(C_LENS);
+    localparam [7:0]        ODD_SYN  = tab_odd(C_LENS);
+    localparam [8*C_RA-1:0] ABASE_M1 = tab_prev(C_ABASES);
+
     function [IW-1:0] len_of(input [2:0] j);
         len_of = C_LENS[j*IW +: IW];
     endfunction
@@ -196,7 +241,7 @@ module dwt_feed #(
     reg  [2:0]      prime_q, prime_d;
     reg  [PW-1:0]   ph_q, ph_d;
     reg  [IW-1:0]   win_q, win_d;
-    reg  [IW-1:0]   nwin_q, nwin_d;
+    reg  [IW-1:0]   lwin_q, lwin_d;        // index of the pass' last window
     reg             syn_q, syn_d;
     reg             skip_q, skip_d;
     reg  [C_RA-1:0] dst0_q, dst0_d;
@@ -206,9 +251,7 @@ module dwt_feed #(
     reg  [W*10-1:0] w_q;
     reg             issue;
 
-    wire [IW-1:0] syn_len  = len_of(start_lvl - 1'b1);
-    wire [IW-1:0] syn_nwin = (syn_len + 1'b1) >> 1;
-    wire          last_win = (win_q == nwin_q - 1'b1);
+    wire          last_win = (win_q == lwin_q);
     wire          end_win  = (ph_q == PH_LAST) || (skip_q && last_win && ph_q == PH_MID);
     wire          med_load = (C_MEDIAN_STYLE == 1) && (mode == MODE_SOFT || mode == MODE_HARD);
 
@@ -217,7 +260,7 @@ module dwt_feed #(
         prime_d = prime_q;
         ph_d    = ph_q;
         win_d   = win_q;
-        nwin_d  = nwin_q;
+        lwin_d  = lwin_q;
         syn_d   = syn_q;
         skip_d  = skip_q;
         dst0_d  = dst0_q;
@@ -267,7 +310,7 @@ module dwt_feed #(
         if (ana_start) begin
             cs_d    = C_PRIME;
             prime_d = 3'd0;
-            nwin_d  = len_of(start_lvl);
+            lwin_d  = LWIN_ANA[start_lvl*IW +: IW];
             syn_d   = 1'b0;
             skip_d  = 1'b0;
             dst0_d  = abase_of(start_lvl);
@@ -278,11 +321,11 @@ module dwt_feed #(
         if (syn_start) begin
             cs_d    = C_PRIME;
             prime_d = 3'd0;
-            nwin_d  = syn_nwin;
+            lwin_d  = LWIN_SYN[start_lvl*IW +: IW];
             syn_d   = 1'b1;
-            skip_d  = syn_len[0];
-            dst0_d  = abase_of(start_lvl - 1'b1);
-            dst1_d  = abase_of(start_lvl - 1'b1);
+            skip_d  = ODD_SYN[start_lvl];
+            dst0_d  = ABASE_M1[start_lvl*C_RA +: C_RA];
+            dst1_d  = ABASE_M1[start_lvl*C_RA +: C_RA];
             kind0_d = (start_lvl == 3'd1) ? K_OUT : K_RAM;
             kind1_d = (start_lvl == 3'd1) ? K_OUT : K_RAM;
         end
@@ -293,7 +336,7 @@ module dwt_feed #(
             prime_q <= prime_d;
             ph_q    <= ph_d;
             win_q   <= win_d;
-            nwin_q  <= nwin_d;
+            lwin_q  <= lwin_d;
             syn_q   <= syn_d;
             skip_q  <= skip_d;
             dst0_q  <= dst0_d;

@@ -72,6 +72,38 @@ module dwt_reader #(
         end
     end
 
+    // per-level tables of the pass set-up, formed at elaboration (so no adder follows
+    // the level, which the frame machine decides in the same cycle): entry j of the
+    // analysis of level j (2 L_j + 8 reads, the length and base of level j - 1) and of
+    // the synthesis of level j (2 ceil(L_(j-1) / 2) + 8 reads)
+    function [8*NW-1:0] tab_left(input [8*IW-1:0] lens, input integer syn);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                if (syn != 0) begin
+                    tab_left[k*NW +: NW] = {1'b0, (lens[((k+7)%8)*IW +: IW] + 1'b1) >> 1, 1'b0} +
+                                           EIGHT;
+                end else begin
+                    tab_left[k*NW +: NW] = {1'b0, lens[k*IW +: IW], 1'b0} + EIGHT;
+                end
+            end
+        end
+    endfunction
+
+    function [8*C_RA-1:0] tab_prev(input [8*C_RA-1:0] t);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_prev[k*C_RA +: C_RA] = t[((k+7)%8)*C_RA +: C_RA];
+            end
+        end
+    endfunction
+
+    localparam [8*NW-1:0]   LEFT_ANA = tab_left(C_LENS, 0);
+    localparam [8*NW-1:0]   LEFT_SYN = tab_left(C_LENS, 1);
+    localparam [8*IW-1:0]   LEN_M1   = tab_prev(C_LENS);
+    localparam [8*C_RA-1:0] ABASE_M1 = tab_prev(C_ABASES);
+
     function [IW-1:0] len_of(input [2:0] j);
         len_of = C_LENS[j*IW +: IW];
     endfunction
@@ -117,8 +149,6 @@ module dwt_reader #(
     end
 
     // ---------------------------------------------------------------- next state
-    wire [IW-1:0] syn_len  = len_of(start_lvl - 1'b1);
-    wire [IW-1:0] syn_nwin = (syn_len + 1'b1) >> 1;
 
     always @* begin
         mode_d  = mode_q;
@@ -186,15 +216,15 @@ module dwt_reader #(
         if (ana_start) begin
             // level start_lvl from the approximation of level start_lvl - 1
             mode_d = R_ANA;
-            left_d = {1'b0, len_of(start_lvl), 1'b0} + EIGHT;
+            left_d = LEFT_ANA[start_lvl*NW +: NW];
             m_d    = -{{(NW-4){1'b0}}, 4'd8};
-            base_d = abase_of(start_lvl - 1'b1);
-            len_d  = len_of(start_lvl - 1'b1);
+            base_d = ABASE_M1[start_lvl*C_RA +: C_RA];
+            len_d  = LEN_M1[start_lvl*IW +: IW];
         end
         if (syn_start) begin
             // (ceil(L_(j-1) / 2) + 4) pairs cA_j[i], cD_j[i]
             mode_d  = R_SYN;
-            left_d  = {1'b0, syn_nwin, 1'b0} + EIGHT;
+            left_d  = LEFT_SYN[start_lvl*NW +: NW];
             m_d     = {NW{1'b0}};
             sel_d   = 1'b0;
             base_d  = abase_of(start_lvl);
