@@ -242,6 +242,7 @@ module dwt_feed #(
     reg  [PW-1:0]   ph_q, ph_d;
     reg  [IW-1:0]   win_q, win_d;
     reg  [IW-1:0]   lwin_q, lwin_d;        // index of the pass' last window
+    reg             last_q, last_d;        // win_q == lwin_q, registered
     reg             syn_q, syn_d;
     reg             skip_q, skip_d;
     reg  [C_RA-1:0] dst0_q, dst0_d;
@@ -251,7 +252,8 @@ module dwt_feed #(
     reg  [W*10-1:0] w_q;
     reg             issue;
 
-    wire          last_win = (win_q == lwin_q);
+    wire          last_win = last_q;
+    wire          next_last = (win_q + 1'b1 == lwin_q);   // after a window step
     wire          end_win  = (ph_q == PH_LAST) || (skip_q && last_win && ph_q == PH_MID);
     wire          med_load = (C_MEDIAN_STYLE == 1) && (mode == MODE_SOFT || mode == MODE_HARD);
 
@@ -261,6 +263,7 @@ module dwt_feed #(
         ph_d    = ph_q;
         win_d   = win_q;
         lwin_d  = lwin_q;
+        last_d  = last_q;
         syn_d   = syn_q;
         skip_d  = skip_q;
         dst0_d  = dst0_q;
@@ -276,8 +279,9 @@ module dwt_feed #(
                     prime_d = prime_q + 1'b1;
                     if (prime_q == 3'd4) begin
                         cs_d  = C_RUN;
-                        ph_d  = {PW{1'b0}};
-                        win_d = {IW{1'b0}};
+                        ph_d   = {PW{1'b0}};
+                        win_d  = {IW{1'b0}};
+                        last_d = (lwin_q == {IW{1'b0}});
                     end
                 end
             end
@@ -289,7 +293,8 @@ module dwt_feed #(
                     end else if (q_two) begin
                         pop2  = 1'b1;
                         ph_d  = {PW{1'b0}};
-                        win_d = win_q + 1'b1;
+                        win_d  = win_q + 1'b1;
+                        last_d = next_last;
                     end else begin
                         cs_d = C_WAIT;
                     end
@@ -301,8 +306,9 @@ module dwt_feed #(
                 if (q_two) begin
                     pop2  = 1'b1;
                     cs_d  = C_RUN;
-                    ph_d  = {PW{1'b0}};
-                    win_d = win_q + 1'b1;
+                    ph_d   = {PW{1'b0}};
+                    win_d  = win_q + 1'b1;
+                    last_d = next_last;
                 end
             end
             default: ;
@@ -337,6 +343,7 @@ module dwt_feed #(
             ph_q    <= ph_d;
             win_q   <= win_d;
             lwin_q  <= lwin_d;
+            last_q  <= last_d;
             syn_q   <= syn_d;
             skip_q  <= skip_d;
             dst0_q  <= dst0_d;

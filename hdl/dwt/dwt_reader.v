@@ -61,6 +61,7 @@ module dwt_reader #(
     localparam integer IW = C_RA;        // lengths and indices
     localparam integer NW = IW + 2;      // counters (up to 2 L + 8, and -8)
     localparam [NW-1:0] EIGHT = 8;
+    localparam [C_RA-1:0] SEVEN = 7;
 
     localparam [1:0] R_NONE = 2'd0, R_ANA = 2'd1, R_SYN = 2'd2, R_DUMP = 2'd3;
     localparam [1:0] RK_QUEUE = 2'd0, RK_QTHR = 2'd1, RK_DUMP = 2'd2, RK_MED = 2'd3;
@@ -101,8 +102,18 @@ module dwt_reader #(
 
     localparam [8*NW-1:0]   LEFT_ANA = tab_left(C_LENS, 0);
     localparam [8*NW-1:0]   LEFT_SYN = tab_left(C_LENS, 1);
-    localparam [8*IW-1:0]   LEN_M1   = tab_prev(C_LENS);
-    localparam [8*C_RA-1:0] ABASE_M1 = tab_prev(C_ABASES);
+    // analysis of level j: the first address (x_ext[-8] = x[7]) and L_(j-1) - 1
+    function [8*C_RA-1:0] tab_plus(input [8*C_RA-1:0] t, input [C_RA-1:0] add);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_plus[k*C_RA +: C_RA] = t[k*C_RA +: C_RA] + add;
+            end
+        end
+    endfunction
+
+    localparam [8*IW-1:0]   LAST_M1  = tab_plus(tab_prev(C_LENS), {C_RA{1'b1}});
+    localparam [8*C_RA-1:0] AFIRST   = tab_plus(tab_prev(C_ABASES), SEVEN);
 
     function [IW-1:0] len_of(input [2:0] j);
         len_of = C_LENS[j*IW +: IW];
@@ -121,9 +132,11 @@ module dwt_reader #(
     reg  [NW-1:0]   left_q, left_d;     // reads still to issue in this region
     reg  [NW-1:0]   m_q, m_d;           // position (signed in the analysis)
     reg             sel_q, sel_d;       // synthesis: the next read is cD
-    reg  [C_RA-1:0] base_q, base_d;
-    reg  [C_RA-1:0] based_q, based_d;   // cD base (synthesis, median)
-    reg  [IW-1:0]   len_q, len_d;       // analysis: length of the folded sequence
+    reg  [C_RA-1:0] ra_q, ra_d;         // address of the next read (cA in a synthesis)
+    reg  [C_RA-1:0] rad_q, rad_d;       // synthesis: address of the next cD read
+    reg             up_q, up_d;         // analysis: the fold goes up
+    reg  [C_RA-1:0] based_q, based_d;   // cD base (median)
+    reg  [IW-1:0]   last_q, last_d;     // analysis: L_(j-1) - 1, the last index
     reg  [2:0]      dlvl_q, dlvl_d;     // dump: level of the region
     reg             dca_q, dca_d;       // dump: the region is cA_J
     reg             rv_q;               // the RAM holds a word read for ...
@@ -134,19 +147,12 @@ module dwt_reader #(
     reg  [1:0]      kind;
 
     // ---------------------------------------------------------------- symmetric extension
-    wire signed [NW-1:0] m_s   = $signed(m_q);
-    wire signed [NW-1:0] len_s = $signed({2'b00, len_q});
-    reg         [NW-1:0] sym;
-
-    always @* begin
-        if (m_s < 0) begin
-            sym = ~m_q;
-        end else if (m_s >= len_s) begin
-            sym = {len_q, 1'b0} - 1'b1 - m_q;
-        end else begin
-            sym = m_q;
-        end
-    end
+    // x_ext[m] = x[-1-m] (m < 0), x[m], x[2L-1-m] (m >= L), L = L_(j-1) >= 9 (so one
+    // fold at each end): from m = -8 the address goes down to x[0], stays (m = -1 to 0),
+    // goes up to x[L-1], stays (m = L-1 to L) and goes down; kept in ra_q, so no adder
+    // is in front of the RAM
+    wire fold_lo = (m_q == {NW{1'b1}});                        // m = -1
+    wire fold_hi = (m_q == {{(NW-IW){1'b0}}, last_q});         // m = L - 1
 
     // ---------------------------------------------------------------- next state
 
@@ -155,22 +161,23 @@ module dwt_reader #(
         left_d  = left_q;
         m_d     = m_q;
         sel_d   = sel_q;
-        base_d  = base_q;
+        ra_d    = ra_q;
+        rad_d   = rad_q;
+        up_d    = up_q;
         based_d = based_q;
-        len_d   = len_q;
+        last_d  = last_q;
         dlvl_d  = dlvl_q;
         dca_d   = dca_q;
         issue   = 1'b0;
-        rd_addr = base_q + m_q[C_RA-1:0];
+        rd_addr = ra_q;
         kind    = RK_QUEUE;
         case (mode_q)
             R_ANA: begin
-                issue   = q_room;
-                rd_addr = base_q + sym[C_RA-1:0];
+                issue = q_room;
             end
             R_SYN: begin
                 issue   = q_room;
-                rd_addr = (sel_q ? based_q : base_q) + m_q[C_RA-1:0];
+                rd_addr = sel_q ? rad_q : ra_q;
                 kind    = sel_q ? RK_QTHR : RK_QUEUE;
             end
             R_DUMP: begin
@@ -185,28 +192,40 @@ module dwt_reader #(
         endcase
         if (issue && mode_q != R_NONE) begin
             left_d = left_q - 1'b1;
+            m_d    = m_q + 1'b1;
             if (mode_q == R_SYN) begin
                 sel_d = !sel_q;
                 if (sel_q) begin
-                    m_d = m_q + 1'b1;
+                    rad_d = rad_q + 1'b1;
+                end else begin
+                    ra_d = ra_q + 1'b1;
+                end
+            end else if (mode_q == R_ANA) begin
+                if (fold_lo) begin
+                    up_d = 1'b1;
+                end else if (fold_hi) begin
+                    up_d = 1'b0;
+                end else if (up_q) begin
+                    ra_d = ra_q + 1'b1;
+                end else begin
+                    ra_d = ra_q - 1'b1;
                 end
             end else begin
-                m_d = m_q + 1'b1;
+                ra_d = ra_q + 1'b1;
             end
             if (left_q == {{(NW-1){1'b0}}, 1'b1}) begin
                 mode_d = R_NONE;
                 if (mode_q == R_DUMP) begin
                     // next region: cA_J -> cD_J -> cD_(J-1) -> ... -> cD_1
-                    m_d = {NW{1'b0}};
                     if (dca_q) begin
                         mode_d = R_DUMP;
                         dca_d  = 1'b0;
-                        base_d = dbase_of(dlvl_q);
+                        ra_d   = dbase_of(dlvl_q);
                         left_d = {2'b00, len_of(dlvl_q)};
                     end else if (dlvl_q != 3'd1) begin
                         mode_d = R_DUMP;
                         dlvl_d = dlvl_q - 1'b1;
-                        base_d = dbase_of(dlvl_q - 1'b1);
+                        ra_d   = dbase_of(dlvl_q - 1'b1);
                         left_d = {2'b00, len_of(dlvl_q - 1'b1)};
                     end
                 end
@@ -218,23 +237,22 @@ module dwt_reader #(
             mode_d = R_ANA;
             left_d = LEFT_ANA[start_lvl*NW +: NW];
             m_d    = -{{(NW-4){1'b0}}, 4'd8};
-            base_d = ABASE_M1[start_lvl*C_RA +: C_RA];
-            len_d  = LEN_M1[start_lvl*IW +: IW];
+            ra_d   = AFIRST[start_lvl*C_RA +: C_RA];
+            up_d   = 1'b0;
+            last_d = LAST_M1[start_lvl*IW +: IW];
         end
         if (syn_start) begin
             // (ceil(L_(j-1) / 2) + 4) pairs cA_j[i], cD_j[i]
             mode_d  = R_SYN;
             left_d  = LEFT_SYN[start_lvl*NW +: NW];
-            m_d     = {NW{1'b0}};
             sel_d   = 1'b0;
-            base_d  = abase_of(start_lvl);
-            based_d = dbase_of(start_lvl);
+            ra_d    = abase_of(start_lvl);
+            rad_d   = dbase_of(start_lvl);
         end
         if (dump_start) begin
             mode_d = R_DUMP;
             left_d = {2'b00, len_of(levels)};
-            m_d    = {NW{1'b0}};
-            base_d = abase_of(levels);
+            ra_d   = abase_of(levels);
             dlvl_d = levels;
             dca_d  = 1'b1;
         end
@@ -248,9 +266,11 @@ module dwt_reader #(
             left_q  <= left_d;
             m_q     <= m_d;
             sel_q   <= sel_d;
-            base_q  <= base_d;
+            ra_q    <= ra_d;
+            rad_q   <= rad_d;
+            up_q    <= up_d;
             based_q <= based_d;
-            len_q   <= len_d;
+            last_q  <= last_d;
             dlvl_q  <= dlvl_d;
             dca_q   <= dca_d;
             rk_q    <= kind;
@@ -276,9 +296,6 @@ module dwt_reader #(
     assign w_dump     = rv2_q && (rk2_q == RK_DUMP);
     assign w_med      = rv2_q && (rk2_q == RK_MED);
     assign idle       = (mode_q == R_NONE) && !rv_q && !rv2_q;
-
-    // the top bits of the fold, which the bounds leave unused
-    wire unused_bits = ^sym[NW-1:C_RA];
 
 endmodule
 
