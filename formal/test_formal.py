@@ -136,6 +136,55 @@ MUTANTS = [
         "dbus_q <= rdata & lanes;",
         "Sl_DBus driven outside read acknowledges",
     ),
+    Mutant(
+        "matinv6x6:frame_prove",
+        "hdl/matinv/matinv_frame_tx.v",
+        "wire       at_end  = take && i_q == IDX_LAST && j_q == IDX_LAST;",
+        "wire       at_end  = take && i_q == IDX_LAST && j_q == 3'd4;",
+        "output frame one data word short (status word after 35 words)",
+    ),
+    Mutant(
+        "dwt_db5_pipeline:frame_prove",
+        "hdl/dwt/dwt_frame.v",
+        "trunc    = 1'b1;",
+        "trunc    = 1'b0;",
+        "truncated frame not reported (no status word, the next header read)",
+    ),
+    Mutant(
+        "axis_fsl_bridge:f0_prove",
+        "hdl/axi/axis_fsl_bridge.v",
+        "wire push = fsl_m_write && (count_q != 2'd2);",
+        "wire push = fsl_m_write;",
+        "a kernel write while the output buffer is full overwrites a buffered word",
+    ),
+    Mutant(
+        "axis_fsl_bridge:f1_prove",
+        "hdl/axi/axis_fsl_bridge.v",
+        "first_q <= s_axis_tlast;",
+        "first_q <= 1'b0;",
+        "packet framing: only the first frame after reset gets control = 1",
+    ),
+    Mutant(
+        "axi_faces:matinv_prove",
+        "hdl/axi/axis_fsl_bridge.v",
+        "wire pop  = m_axis_tready && (count_q != 2'd0);",
+        "wire pop  = (count_q != 2'd0);",
+        "a word leaves without TREADY (TVALID / TDATA change while waiting)",
+    ),
+    Mutant(
+        "axi_faces:dwt_prove",
+        "hdl/axi/axis_fsl_bridge.v",
+        "assign m_axis_tdata  = buf0_q[31:0];",
+        "assign m_axis_tdata  = (count_q == 2'd2) ? buf1_q[31:0] : buf0_q[31:0];",
+        "TDATA changes while TVALID waits for TREADY",
+    ),
+    Mutant(
+        "axi_faces:uart_prove",
+        "hdl/axi/axi_uart_buffered.v",
+        "wire rd_req = s_axi_arvalid && !rvalid_q;",
+        "wire rd_req = s_axi_arvalid;",
+        "AXI4-Lite read taken while its response waits (RDATA changes, a response lost)",
+    ),
 ]
 
 
