@@ -40,6 +40,8 @@ module ram_sdp #(
     output reg  [C_WIDTH-1:0]         rd_data
 );
 
+    // Yosys' no_rw_check: 1 builds no collision logic (C_RW_CHECK = 0)
+    localparam integer NO_RW_CHECK = (C_RW_CHECK == 0) ? 1 : 0;
     localparam RAM_STYLE = (C_MEM_STYLE == 1 || (C_MEM_STYLE == 0 && C_DEPTH > 32))
                            ? "block" : "distributed";
 
@@ -58,33 +60,17 @@ module ram_sdp #(
         end
     end
 
-    generate
-        if (C_RW_CHECK == 1) begin : g_rw
-            (* ram_style = RAM_STYLE *)
-            reg [C_WIDTH-1:0] mem [0:C_DEPTH-1];
+    (* ram_style = RAM_STYLE, no_rw_check = NO_RW_CHECK *)
+    reg [C_WIDTH-1:0] mem [0:C_DEPTH-1];
 
-            always @(posedge clk) begin
-                if (wr_en) begin
-                    mem[wr_addr] <= wr_data;
-                end
-                if (rd_en) begin
-                    rd_data <= mem[rd_addr];
-                end
-            end
-        end else begin : g_norw
-            (* ram_style = RAM_STYLE, no_rw_check *)
-            reg [C_WIDTH-1:0] mem [0:C_DEPTH-1];
-
-            always @(posedge clk) begin
-                if (wr_en) begin
-                    mem[wr_addr] <= wr_data;
-                end
-                if (rd_en) begin
-                    rd_data <= mem[rd_addr];
-                end
-            end
+    always @(posedge clk) begin
+        if (wr_en) begin
+            mem[wr_addr] <= wr_data;
         end
-    endgenerate
+        if (rd_en) begin
+            rd_data <= mem[rd_addr];
+        end
+    end
 
 endmodule
 
