@@ -71,6 +71,7 @@ SCHEMA: dict[str, dict[str, Any]] = {
         "date": str,
     },
     "truth": {"file": str},
+    "filter": {"scale_factors": bool, "process_noise_scale": float},
     "mounting": {
         "lever_gnss": list,
         "lever_nhc": list,
@@ -429,6 +430,7 @@ def load(
         source += " + overrides"
     icfg, gcfg = cfg.get("imu", {}), cfg.get("gnss", {})
     mcfg, pcfg = cfg.get("mounting", {}), cfg.get("profile", {})
+    fcfg = cfg.get("filter", {})
     notes: dict = {"settings": source}
     imu = _read_imu(folder, icfg, cfgpath, notes)
     gnss = _read_gnss(folder, gcfg, cfgpath)
@@ -489,6 +491,8 @@ def load(
         tuple(defaults),
         bool(mcfg.get("estimate", True)),
         (msd[0] * DEG, msd[1] * DEG),
+        bool(fcfg.get("scale_factors", False)),
+        float(fcfg.get("process_noise_scale", 1.0)),
     )
 
 

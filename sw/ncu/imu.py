@@ -217,9 +217,11 @@ def add_errors(
     rate: float,
     profile: ImuProfile,
     rng: np.random.Generator,
+    scale: tuple[Any, Any] | None = None,
 ) -> Any:
-    """Corrupt ideal samples (rad/s, m/s^2 at `rate` Hz) with the profile's errors.
-    Returns (w_meas, f_meas, SensorErrors)."""
+    """Corrupt ideal samples (rad/s, m/s^2 at `rate` Hz) with the profile's errors;
+    `scale` = (gyro, accelerometer) scale-factor errors per axis instead of random ones
+    of the profile's sds. Returns (w_meas, f_meas, SensorErrors)."""
     n = len(w_true)
     dt = 1.0 / rate
     errs = SensorErrors(
@@ -228,6 +230,9 @@ def add_errors(
         rng.normal(0.0, profile.gyro_scale, 3),
         rng.normal(0.0, profile.accel_scale, 3),
     )
+    if scale is not None:
+        errs.gyro_scale[:] = np.broadcast_to(np.asarray(scale[0], dtype=float), 3)
+        errs.accel_scale[:] = np.broadcast_to(np.asarray(scale[1], dtype=float), 3)
     gm_g = gauss_markov(n, dt, profile.gyro_gm_sd, profile.gyro_gm_tau, rng)
     gm_a = gauss_markov(n, dt, profile.accel_gm_sd, profile.accel_gm_tau, rng)
     wn = rng.normal(0.0, profile.gyro_arw / np.sqrt(dt), (n, 3))

@@ -92,6 +92,8 @@ def _config(args: argparse.Namespace) -> Any:
     )
     if args.no_mounting_estimate:
         cfg = replace(cfg, estimate_mounting=False)
+    if args.scale_factors is not None:
+        cfg = replace(cfg, scale_factors=args.scale_factors)
     if args.profile:
         from ncu.imu import PROFILES
 
@@ -288,8 +290,57 @@ def _sim_check(args: argparse.Namespace) -> int:
                 f"gated {100 * n.gated_fraction:.1f} % (goal <= 1 %), NEES pos "
                 f"{n.nees_position:.2f} vel {n.nees_velocity:.2f}"
             )
+    print(
+        "scale factors (MEMS, gyro z 0.5 %, accelerometers 1 %, prior 1 %, 120 s aided, "
+        "20 s outage): 21 against 15 states"
+    )
+    e_on, e_off, g_err, a_err = [], [], [], []
+    for seed in range(args.seeds):
+        off = simcheck.scale_factor_check(seed, False)
+        on = simcheck.scale_factor_check(seed, True)
+        e_on.append(on.outage_max_error_m)
+        e_off.append(off.outage_max_error_m)
+        g_err.append(on.gyro_scale_est[2] - on.gyro_scale_true[2])
+        a_err.append(on.accel_scale_est[0] - on.accel_scale_true[0])
+        print(
+            f"  seed {seed:>2}: gyro z error {100 * g_err[-1]:+.3f} %, accel x error "
+            f"{100 * a_err[-1]:+.3f} %, outage max {on.outage_max_error_m:.2f} m "
+            f"(15 states {off.outage_max_error_m:.2f} m)"
+        )
+    m_on, m_off = sum(e_on) / len(e_on), sum(e_off) / len(e_off)
+    better = sum(a < b for a, b in zip(e_on, e_off, strict=True))
+    ok &= m_on < m_off
+    print(
+        f"  mean outage max {m_on:.2f} m with scale factors, {m_off:.2f} m without "
+        f"(goal: lower), better on {better} of {len(e_on)} seeds; worst estimate error "
+        f"gyro z {100 * max(abs(x) for x in g_err):.3f} %, accel x "
+        f"{100 * max(abs(x) for x in a_err):.3f} %"
+    )
     print("all goals met" if ok else "GOALS NOT MET")
     return 0 if ok else 1
+
+
+def _tune(args: argparse.Namespace) -> int:
+    from ncu import data
+    from ncu.nav import tune
+
+    ds, _ = load_dataset(args)
+    try:
+        lengths = tuple(float(x) for x in args.lengths.split(","))
+        rep = tune.tune(
+            ds,
+            split=args.split,
+            lengths=lengths,
+            log=lambda s: print(s, file=sys.stderr, flush=True),
+        )
+    except ValueError as err:
+        raise UserError(str(err)) from None
+    print(tune.format_tune(rep))
+    print(data.toml_text(rep["settings"]))
+    if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.out).write_text(json.dumps(rep, indent=1) + "\n")
+    return 0
 
 
 def _check(args: argparse.Namespace) -> int:
@@ -361,6 +412,13 @@ def _add_filter(p: argparse.ArgumentParser) -> None:
         "--no-mounting-estimate",
         action="store_true",
         help="keep the mounting fixed (no online pitch/azimuth states)",
+    )
+    p.add_argument(
+        "--scale-factors",
+        action=argparse.BooleanOptionalAction,
+        default=None,
+        help="gyro and accelerometer scale-factor states (a 21-state filter, plus the "
+        "mounting's); default: nav.toml filter.scale_factors, else off",
     )
     p.add_argument("--denoise", action="store_true", help="wavelet de-noising of the IMU")
     p.add_argument(
@@ -468,6 +526,19 @@ def register(sub: Any) -> None:
     )
     p.add_argument("--out", default="out/eval", metavar="DIR")
     p.set_defaults(func=_eval)
+
+    p = sub.add_parser(
+        "tune",
+        help="the settings a standstill cannot measure (vibration factors, process "
+        "noise scale, scale-factor states), chosen on the first part only",
+        description="Fixed rules (ncu.nav.tune) on outage series in the data before "
+        "the split; prints the nav.toml values and every candidate's figures.",
+    )
+    _add_source(p, scenario=False)
+    p.add_argument("--split", type=float, default=0.5, help="fraction used (default 0.5)")
+    p.add_argument("--lengths", default="15,20", help="outage lengths [s] (default 15,20)")
+    p.add_argument("--out", metavar="FILE", help="also write the report (JSON)")
+    p.set_defaults(func=_tune)
 
     p = sub.add_parser(
         "allan", help="IMU error profile from the Allan deviation of the data's standstills"

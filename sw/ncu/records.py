@@ -113,3 +113,8 @@ class Dataset:
     # 1-sigma of the given values [rad]
     estimate_mounting: bool = True
     mounting_sd: tuple[float, float] = (0.0873, 0.0873)
+    # gyro and accelerometer scale-factor states in the filter (nav.toml
+    # filter.scale_factors), and the factor on the profile's white-noise densities in
+    # the filter's Q (filter.process_noise_scale)
+    scale_factors: bool = False
+    process_noise_scale: float = 1.0

@@ -179,13 +179,16 @@ def simulate(
     lever_gnss: Any = (0.0, 0.0, 0.0),
     misalignment: Any = (0.0, 0.0, 0.0),
     mounting_known: bool = False,
+    scale_errors: tuple[Any, Any] | None = None,
 ) -> Dataset:
     """A complete simulated data set (IMU with errors, noisy GNSS, truth at the IMU
     rate). The GNSS antenna sits at `lever_gnss` (body frame) from the IMU. The IMU is
     mounted with `misalignment` (roll, pitch, azimuth [rad] of the vehicle frame in the
     IMU's axes, as `Mounting.misalignment`): its samples are the vehicle's rotated by
     C(misalignment). The data set states it only with `mounting_known` (else zero, to
-    be estimated online; the truth is in notes["misalignment_deg"])."""
+    be estimated online; the truth is in notes["misalignment_deg"]). `scale_errors`:
+    (gyro, accelerometer) scale-factor errors per axis instead of random ones (the
+    values are in notes["gyro_scale"], notes["accel_scale"])."""
     rng = np.random.default_rng(seed)
     traj, kin = trajectory(
         segments,
@@ -202,7 +205,7 @@ def simulate(
     w, f = w @ c_vb.T, f @ c_vb.T
     coarse = slice(oversample, None, oversample)
     t_imu = traj.t[coarse]
-    w_m, f_m, errs = add_errors(w, f, imu_rate, profile, rng)
+    w_m, f_m, errs = add_errors(w, f, imu_rate, profile, rng, scale_errors)
     truth = Truth(
         traj.t[::oversample],
         traj.lat[::oversample],
@@ -235,6 +238,8 @@ def simulate(
         "gyro_bias_deg_h": (errs.gyro_bias / (DEG / 3600)).tolist(),
         "accel_bias_mg": (errs.accel_bias / 9.80665e-3).tolist(),
         "misalignment_deg": np.degrees(misalignment).tolist(),
+        "gyro_scale": errs.gyro_scale.tolist(),
+        "accel_scale": errs.accel_scale.tolist(),
     }
     mis = (
         (float(misalignment[0]), float(misalignment[1]), float(misalignment[2]))

@@ -74,6 +74,12 @@ class NavConfig:
     # None: as the data set says (nav.toml mounting.estimate, default on)
     estimate_mounting: bool | None = None
     mounting_noise: float = 0.001 * DEG  # random walk of the mounting states [rad/√s]
+    # gyro and accelerometer scale-factor states (a 21-state filter, as KF-GINS, plus
+    # the mounting states); None: as the data set says (nav.toml filter.scale_factors)
+    scale_factors: bool | None = None
+    # the profile's white-noise densities (ARW, VRW) times this in the filter's Q;
+    # None: as the data set says (nav.toml filter.process_noise_scale, default 1)
+    process_noise_scale: float | None = None
     history_period: float = 1.0  # biases / covariance recorded every [s]
     smooth: bool = False  # record what the RTS smoother needs
     denoise: Denoise | None = None

@@ -525,10 +525,11 @@ def calibrate(ds: Dataset, until: float, gnss_rate: float | None = None) -> tupl
 
 
 def truncate(ds: Dataset, until: float) -> Dataset:
-    """The data set up to `until` (absolute time): IMU, GNSS and truth."""
+    """The data set before `until` (absolute time; an epoch at `until` itself belongs
+    to what follows: an outage starting there withholds it): IMU, GNSS and truth."""
     from ncu.records import GnssData, ImuData, Truth
 
-    mi, mg = ds.imu.t <= until, ds.gnss.t <= until
+    mi, mg = ds.imu.t < until, ds.gnss.t < until
     imu = ImuData(ds.imu.t[mi], ds.imu.w[mi], ds.imu.f[mi])
     g = ds.gnss
     gnss = GnssData(
@@ -537,7 +538,7 @@ def truncate(ds: Dataset, until: float) -> Dataset:
     truth = None
     if ds.truth is not None:
         tr = ds.truth
-        mt = tr.t <= until
+        mt = tr.t < until
         truth = Truth(tr.t[mt], tr.lat[mt], tr.lon[mt], tr.h[mt], tr.v[mt], tr.rpy[mt])
     return replace(ds, imu=imu, gnss=gnss, truth=truth)
 

@@ -26,6 +26,20 @@ from ncu.nav.gate import Block
 MOUNT = slice(15, 17)  # mounting pitch, azimuth errors [rad] (when estimated)
 
 
+def scale_factor_columns(
+    H: np.ndarray, start: int, w_b: np.ndarray, f_b: np.ndarray | None = None
+) -> np.ndarray:
+    """H with the scale-factor states' columns (gyro at start..start+2, accelerometer at
+    start+3..start+5): the corrected sensor output's error along axis i is
+    dw_i + ds_g,i w_i (and df_i + ds_a,i f_i), so each scale-factor column is the
+    bias column times the rate (specific force) on that axis."""
+    H = H.copy()
+    H[:, start : start + 3] = H[:, kalman.GYRO] * np.asarray(w_b, dtype=float)
+    if f_b is not None:
+        H[:, start + 3 : start + 6] = H[:, kalman.ACCEL] * np.asarray(f_b, dtype=float)
+    return H
+
+
 @dataclass(frozen=True)
 class Measurement:
     name: str
@@ -96,16 +110,18 @@ def nhc(
     axes: list[int],
     levers: np.ndarray,
     r: np.ndarray,
+    mounting: bool | None = None,
 ) -> Measurement:
     """Non-holonomic constraints: the velocity of the reference point (IMU + lever) of
     each used vehicle axis (0 lateral, 2 vertical) is zero, C_b^v = C(misalignment)ᵀ.
     With n > 15 the mounting pitch and azimuth are states: their columns are the
-    derivative of y by the angles (central differences of C_b^v)."""
+    derivative of y by the angles (central differences of C_b^v); `mounting` says
+    whether they are states (default: n > 15)."""
     c_bl = sd.dcm()
     rows = attitude.dcm_from_euler(*misalignment).T[axes]
     y, H15 = kalman.nhc_measurement(c_bl, sd.v, w_b, rows, levers)
     H = _pad(H15, n)
-    if n > kalman.N_STATES:
+    if n > kalman.N_STATES if mounting is None else mounting:
         vb = c_bl.T @ sd.v
         u = np.array([vb + _cross(w_b, lv) for lv in levers])
         d = 1e-4
@@ -144,7 +160,12 @@ def zupt(
 
 
 def heading(
-    sd: Strapdown, n: int, v_enu: np.ndarray, mount_azimuth: float, sd_v: float
+    sd: Strapdown,
+    n: int,
+    v_enu: np.ndarray,
+    mount_azimuth: float,
+    sd_v: float,
+    mounting: bool | None = None,
 ) -> Measurement:
     """The azimuth of the vehicle from the GNSS track: y = (body azimuth + mounting
     azimuth) - track, sd from the velocity noise over the speed (plus 2 deg of side
@@ -156,6 +177,6 @@ def heading(
     y = float(attitude.wrap_angle(az + mount_azimuth - track))
     H = np.zeros((1, n))
     H[0, 8] = 1.0
-    if n > kalman.N_STATES:
+    if n > kalman.N_STATES if mounting is None else mounting:
         H[0, MOUNT.start + 1] = 1.0
     return Measurement("heading", np.array([y]), H, np.array([[(sd_v / sp) ** 2 + (2 * DEG) ** 2]]))

@@ -41,7 +41,7 @@ import bisect
 import math
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -338,7 +338,13 @@ class Navigator:
             raise ValueError("no IMU samples after the first usable GNSS epoch")
         self.k = self.k0 = k0
         est = ds.estimate_mounting if cfg.estimate_mounting is None else cfg.estimate_mounting
-        self.n = kalman.N_STATES + (2 if est and cfg.constraints else 0)
+        self.est_mount = bool(est and cfg.constraints)
+        sf = ds.scale_factors if cfg.scale_factors is None else cfg.scale_factors
+        self.sf_on = bool(sf)
+        # state layout: the 15 of the thesis, the mounting pitch and azimuth (when
+        # estimated), the gyro and accelerometer scale factors (when estimated)
+        self.i_sf = kalman.N_STATES + (2 if self.est_mount else 0)
+        self.n = self.i_sf + (6 if self.sf_on else 0)
         m = ds.mounting
         self.misalignment = np.array(m.misalignment, dtype=float)
         al = initial_alignment(
@@ -365,10 +371,17 @@ class Navigator:
         self.fx = self.sd._f
         self.bg = [self.fx(x) for x in al.gyro_bias]
         self.ba = [self.fx(x) for x in al.accel_bias]
+        # estimated scale factors (corrected output = (raw - bias) / (1 + s), KF-GINS)
+        self.sg, self.sa = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        self.kg, self.ka = [1.0, 1.0, 1.0], [1.0, 1.0, 1.0]
         self.P = self._initial_covariance(ds, al).astype(self.dtype)
+        q_scale = (
+            ds.process_noise_scale if cfg.process_noise_scale is None else cfg.process_noise_scale
+        )
+        self.q_scale = float(q_scale)
         self.qc = kalman.noise_density(
-            self.prof.gyro_arw,
-            self.prof.accel_vrw,
+            self.prof.gyro_arw * self.q_scale,
+            self.prof.accel_vrw * self.q_scale,
             self.prof.gyro_gm_sd,
             self.prof.gyro_gm_tau,
             self.prof.accel_gm_sd,
@@ -400,6 +413,7 @@ class Navigator:
         self.cve = self.cvn = self.cvu = 0.0
         self.fh_e = self.fh_n = 0.0
         self.dt_acc = self.fe_acc = self.fn_acc = self.fu_acc = 0.0
+        self.wb_acc, self.fb_acc = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
         self.last_gnss_t = self.t
         self.last_gnss_speed = math.hypot(al.v[0], al.v[1])
         self.t_next_cov = self.t + cfg.cov_period
@@ -427,9 +441,24 @@ class Navigator:
             gyro_var = prof.gyro_gm_sd**2 + (0.02 * DEG) ** 2
         P[kalman.GYRO, kalman.GYRO] = np.eye(3) * gyro_var
         P[kalman.ACCEL, kalman.ACCEL] = np.eye(3) * (prof.accel_bias**2 + prof.accel_gm_sd**2)
-        if self.n > kalman.N_STATES:
+        if self.est_mount:
             P[models.MOUNT, models.MOUNT] = np.diag(np.asarray(ds.mounting_sd) ** 2)
+        if self.sf_on:
+            sg, sa = self.scale_factor_sd()
+            i = self.i_sf
+            P[i : i + 3, i : i + 3] = np.eye(3) * sg**2
+            P[i + 3 : i + 6, i + 3 : i + 6] = np.eye(3) * sa**2
         return P
+
+    def scale_factor_sd(self) -> tuple[float, float]:
+        """Prior 1-sigma of the gyro and accelerometer scale factors: the profile's, or
+        the generic MEMS profile's (1 %) where the profile states none."""
+        from ncu.imu import GENERIC_MEMS
+
+        return (
+            self.prof.gyro_scale or GENERIC_MEMS.gyro_scale,
+            self.prof.accel_scale or GENERIC_MEMS.accel_scale,
+        )
 
     def fork(self, windows: list[tuple[float, float]] | None = None) -> Navigator:
         """An independent copy of the navigator in its current state (its solution rows
@@ -440,6 +469,8 @@ class Navigator:
         c.sd = self.sd.copy()
         c.P = self.P.copy()
         c.bg, c.ba = list(self.bg), list(self.ba)
+        c.sg, c.sa, c.kg, c.ka = list(self.sg), list(self.sa), list(self.kg), list(self.ka)
+        c.wb_acc, c.fb_acc = list(self.wb_acc), list(self.fb_acc)
         c.misalignment = self.misalignment.copy()
         c.gate = self.gate.copy()
         c.cum_t, c.cum_v = list(self.cum_t), list(self.cum_v)
@@ -474,7 +505,25 @@ class Navigator:
             qf = (prof.accel_vibration * self.vib_f) ** 2 * imu_dt
             qc[kalman.ATT, kalman.ATT] += c_bl @ np.diag(qw) @ c_bl.T
             qc[kalman.VEL, kalman.VEL] += c_bl @ np.diag(qf) @ c_bl.T
-        if n > kalman.N_STATES:
+        if self.sf_on:
+            # scale factors (random constants): the corrected output's error on axis i
+            # is ds_i times the mean rate / specific force on that axis (eq. 2.32-2.33
+            # with the KF-GINS scale-factor columns)
+            i = self.i_sf
+            fa = np.zeros((n, n))
+            fa[:15, :15] = self.F
+            wb = np.array(self.wb_acc) / dt
+            fb = np.array(self.fb_acc) / dt
+            fa[kalman.ATT, i : i + 3] = -c_bl * wb
+            fa[kalman.VEL, i + 3 : i + 6] = c_bl * fb
+            phi = kalman.transition(fa, dt)
+            q = np.zeros((n, n))
+            q[:15, :15] = qc
+            if self.est_mount:
+                q[models.MOUNT, models.MOUNT] = np.eye(2) * self.cfg.mounting_noise**2
+            qc = q
+            self.wb_acc, self.fb_acc = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        elif n > kalman.N_STATES:
             phi = np.eye(n)
             phi[:15, :15] = phi15
             q = np.zeros((n, n))
@@ -503,9 +552,16 @@ class Navigator:
         for i in range(3):
             self.bg[i] = self.fx(float(self.bg[i]) + dx[9 + i])
             self.ba[i] = self.fx(float(self.ba[i]) + dx[12 + i])
-        if self.n > kalman.N_STATES:
+        if self.est_mount:
             self.misalignment[1] -= dx[15]
             self.misalignment[2] -= dx[16]
+        if self.sf_on:
+            i = self.i_sf
+            for j in range(3):
+                self.sg[j] += float(dx[i + j])
+                self.sa[j] += float(dx[i + 3 + j])
+                self.kg[j] = 1.0 / (1.0 + self.sg[j])
+                self.ka[j] = 1.0 / (1.0 + self.sa[j])
 
     def update(self, meas: models.Measurement, s_inv: np.ndarray | None = None) -> None:
         dt = self.dtype
@@ -573,13 +629,25 @@ class Navigator:
             inp.n_win,
             self.cfg.zupt_sd,
         )
+        if self.sf_on:
+            w_c = (inp.w_mean[k] - np.array([float(b) for b in self.bg])) * np.array(self.kg)
+            meas = replace(meas, H=models.scale_factor_columns(meas.H, self.i_sf, w_c))
         self.update(meas)
         self.stats["zupt_updates"] += 1
 
     def _nhc(self, w_b: np.ndarray) -> None:
         meas = models.nhc(
-            self.sd, self.n, w_b, self.misalignment, self.nhc_axes, self.nhc_levers, self.r_nhc
+            self.sd,
+            self.n,
+            w_b,
+            self.misalignment,
+            self.nhc_axes,
+            self.nhc_levers,
+            self.r_nhc,
+            mounting=self.est_mount,
         )
+        if self.sf_on:
+            meas = replace(meas, H=models.scale_factor_columns(meas.H, self.i_sf, w_b))
         dt = self.dtype
         S = kalman.innovation_covariance(self.P, meas.H.astype(dt), meas.R.astype(dt))
         s_inv = self.inverse(S, dtype=dt)
@@ -593,7 +661,9 @@ class Navigator:
         """Heading from the GNSS track (minus the mounting azimuth) the first time the
         vehicle moves: the azimuth reset to the `heading` measurement, its variance the
         measurement's, its correlations cleared."""
-        meas = models.heading(self.sd, self.n, v_enu, float(self.misalignment[2]), sd_v)
+        meas = models.heading(
+            self.sd, self.n, v_enu, float(self.misalignment[2]), sd_v, mounting=self.est_mount
+        )
         self.sd.correct(0.0, 0.0, 0.0, (0.0, 0.0, 0.0), (0.0, 0.0, float(meas.y[0])))
         P = self.P.astype(float)
         P[8, :] = 0.0
@@ -615,6 +685,14 @@ class Navigator:
         self.fe_acc += fe * d
         self.fn_acc += fn * d
         self.fu_acc += fu * d
+        if self.sf_on:
+            wb, fb = self.wb_acc, self.fb_acc
+            wb[0] += float(wx) * d
+            wb[1] += float(wy) * d
+            wb[2] += float(wz) * d
+            fb[0] += float(fxb) * d
+            fb[1] += float(fyb) * d
+            fb[2] += float(fzb) * d
         if self.vel_window > 0.0:
             self.cve += float(sd.ve - ve0)
             self.cvn += float(sd.vn - vn0)
@@ -644,7 +722,8 @@ class Navigator:
         inp, cfg = self.inp, self.cfg
         tl, wl, fl = inp.tl, inp.wl, inp.fl
         g = inp.ds.gnss
-        bg, ba = self.bg, self.ba
+        bg, ba, kg, ka = self.bg, self.ba, self.kg, self.ka
+        sf = self.sf_on
         t_used, idx_used = self.t_used, self.idx_used
         n_used = len(t_used)
         k = self.k
@@ -662,7 +741,19 @@ class Navigator:
                 if self._withheld(tg):
                     self.withheld += 1
                     continue
-                if tg > self.t_prev:
+                if tg > self.t_prev and sf:
+                    self._step(
+                        (wr[0] - bg[0]) * kg[0],
+                        (wr[1] - bg[1]) * kg[1],
+                        (wr[2] - bg[2]) * kg[2],
+                        (fr[0] - ba[0]) * ka[0],
+                        (fr[1] - ba[1]) * ka[1],
+                        (fr[2] - ba[2]) * ka[2],
+                        tg - self.t_prev,
+                        tg,
+                    )
+                    self.t_prev = tg
+                elif tg > self.t_prev:
                     self._step(
                         wr[0] - bg[0],
                         wr[1] - bg[1],
@@ -683,14 +774,29 @@ class Navigator:
                     self._align_heading(vi, float(np.max(inp.sd_vel[i][:2])))
                     self.aligned, self.heading_aligned_at = True, tg
                 w_b = np.array([float(wr[0] - bg[0]), float(wr[1] - bg[1]), float(wr[2] - bg[2])])
+                if sf:
+                    w_b = w_b * np.array(kg)
                 self._gnss(i, w_b, self._window_increment(tg))
                 self.last_gnss_t = tg
                 if math.isfinite(speed_g):
                     self.last_gnss_speed = speed_g
-            wx, wy, wz = wr[0] - bg[0], wr[1] - bg[1], wr[2] - bg[2]
-            self._step(
-                wx, wy, wz, fr[0] - ba[0], fr[1] - ba[1], fr[2] - ba[2], tk - self.t_prev, tk
-            )
+            if sf:
+                wx, wy, wz = (
+                    (wr[0] - bg[0]) * kg[0],
+                    (wr[1] - bg[1]) * kg[1],
+                    (wr[2] - bg[2]) * kg[2],
+                )
+                fxb, fyb, fzb = (
+                    (fr[0] - ba[0]) * ka[0],
+                    (fr[1] - ba[1]) * ka[1],
+                    (fr[2] - ba[2]) * ka[2],
+                )
+                self._step(wx, wy, wz, fxb, fyb, fzb, tk - self.t_prev, tk)
+            else:
+                wx, wy, wz = wr[0] - bg[0], wr[1] - bg[1], wr[2] - bg[2]
+                self._step(
+                    wx, wy, wz, fr[0] - ba[0], fr[1] - ba[1], fr[2] - ba[2], tk - self.t_prev, tk
+                )
             self.t_prev = self.t = tk
             if self.use_vib:
                 self.vib_w, self.vib_f = inp.w_sd[k], inp.f_sd[k]
@@ -763,6 +869,7 @@ class Navigator:
                 np.sqrt(np.diag(P)),
                 P[:6, :6].copy(),
                 np.degrees(self.misalignment[1:]).copy(),
+                list(self.sg) + list(self.sa),
             )
         )
         self.t_next_hist = tk + self.cfg.history_period
@@ -800,7 +907,9 @@ class Navigator:
                 "constraints": self.cfg.constraints,
                 "profile": self.prof.name,
                 "states": self.n,
-                "mounting_estimated": self.n > kalman.N_STATES,
+                "mounting_estimated": self.est_mount,
+                "scale_factors": self.sf_on,
+                "process_noise_scale": self.q_scale,
                 "misalignment_deg": [float(x) for x in np.degrees(self.misalignment)],
                 "denoise": self.cfg.denoise is not None,
                 "gate_log": self.gate.log,
@@ -828,6 +937,7 @@ class Navigator:
             state_sd=np.array([x[3] for x in hist]).reshape(len(hist), -1),
             cov_pv=np.array([x[4] for x in hist]).reshape(-1, 6, 6),
             mounting_deg=np.array([x[5] for x in hist]).reshape(-1, 2),
+            scale_factors=np.array([x[6] for x in hist]).reshape(-1, 6),
             stats=stats,
             outages=list(self.windows),
             gnss_used=used_all,

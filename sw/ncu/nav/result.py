@@ -46,5 +46,8 @@ class NavResult:
     imu_w: np.ndarray | None = None  # the IMU channels as fed to the mechanization
     imu_f: np.ndarray | None = None
     mounting_deg: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))  # [K,2]
+    # estimated gyro x, y, z and accelerometer x, y, z scale factors [-] (0 when the
+    # filter has no scale-factor states)
+    scale_factors: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # [K,6]
     smooth_log: list | None = None  # what the smoother needs (NavConfig.smooth)
     smoothed: Smoothed | None = None

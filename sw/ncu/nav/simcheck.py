@@ -14,7 +14,7 @@ sim-check` prints them; the tests assert them):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -152,4 +152,68 @@ def noise_check(rate: float, profile: str, seed: int = 7, sd: float = 1.5) -> No
         gated / max(st["gnss_used"], 1),
         ne["position"]["mean"],
         ne["velocity"]["mean"],
+    )
+
+
+@dataclass(frozen=True)
+class ScaleFactorCheck:
+    seed: int
+    states: int
+    gyro_scale_true: tuple[float, float, float]
+    accel_scale_true: tuple[float, float, float]
+    gyro_scale_est: tuple[float, float, float]
+    accel_scale_est: tuple[float, float, float]
+    outage_max_error_m: float
+
+
+def scale_factor_check(
+    seed: int,
+    scale_factors: bool,
+    *,
+    gyro_scale: tuple[float, float, float] = (0.0, 0.0, 0.005),
+    accel_scale: tuple[float, float, float] = (0.01, 0.01, 0.01),
+    aided: float = 120.0,
+    outage: float = 20.0,
+) -> ScaleFactorCheck:
+    """The turns drive (`turns_drive`) with a MEMS IMU whose scale factors are off by
+    `gyro_scale` and `accel_scale` (the profile's scale-factor sds: 1 %, as the generic
+    MEMS profile's; mounting stated), 1 Hz GNSS, a 20 s outage after
+    `aided` s: the filter with (21 states) or without (15) scale-factor states; the
+    estimates at the outage start and the outage's maximum horizontal error."""
+    prof = replace(MEMS, name="mems-sf1", gyro_scale=0.01, accel_scale=0.01)
+    ds = simulate.simulate(
+        turns_drive(aided),
+        name=f"sim-sf-{seed}",
+        lat0=math.radians(44.23),
+        lon0=math.radians(-76.49),
+        h0=90.0,
+        speed0=10.0,
+        azimuth0=0.3,
+        imu_rate=50.0,
+        profile=prof,
+        gnss=simulate.GnssNoise(),
+        seed=seed,
+        oversample=4,
+        mounting_known=True,
+        scale_errors=(gyro_scale, accel_scale),
+    )
+    cfg = NavConfig(profile=prof, scale_factors=scale_factors, estimate_mounting=False)
+    res = run(ds, cfg, [(aided, outage)], gnss_rate=1.0)
+    t0 = float(ds.gnss.t[0])
+    i = int(np.searchsorted(res.bias_t, t0 + aided, side="right")) - 1
+    est = res.scale_factors[i]
+    t, dn, de, _ = horizontal_errors(res, ds)
+    m = (t >= t0 + aided) & (t < t0 + aided + outage)
+
+    def tri(x: Any) -> tuple[float, float, float]:
+        return (float(x[0]), float(x[1]), float(x[2]))
+
+    return ScaleFactorCheck(
+        seed,
+        int(res.stats["states"]),
+        tri(gyro_scale),
+        tri(accel_scale),
+        tri(est[:3]),
+        tri(est[3:]),
+        float(np.hypot(dn, de)[m].max()),
     )

@@ -1,0 +1,37 @@
+"""Scale-factor states (the 21-state filter, as KF-GINS): on a simulated drive whose
+IMU has 0.5 % gyro z and 1 % accelerometer scale-factor errors they are estimated from
+the turns and accelerations of the aided part, the following outage is better than
+with the 15-state filter, and the RTS smoother runs over the larger state."""
+
+import numpy as np
+
+from ncu import nav
+from ncu.nav import simcheck
+
+
+def test_scale_factors_estimated_and_beat_the_15_state_filter():
+    off = simcheck.scale_factor_check(1, False)
+    on = simcheck.scale_factor_check(1, True)
+    assert off.states == 15 and on.states == 21
+    assert off.gyro_scale_est == (0.0, 0.0, 0.0)
+    # gyro z from the turns; accelerometer x (the vehicle's right: the turns'
+    # centripetal force) from the aided 120 s
+    assert abs(on.gyro_scale_est[2] - on.gyro_scale_true[2]) < 0.001, on
+    assert abs(on.accel_scale_est[0] - on.accel_scale_true[0]) < 0.0025, on
+    assert on.outage_max_error_m < 0.8 * off.outage_max_error_m, (on, off)
+
+
+def test_scale_factor_states_with_mounting_states_and_the_smoother():
+    """23 states with the mounting pitch and azimuth; the smoother bridges the outage
+    better than the causal filter and its sds stay below the filter's."""
+    ds = simcheck.simulated(2)
+    outs = [(120.0, 20.0)]
+    res = nav.run(ds, nav.NavConfig(scale_factors=True, smooth=True), outs, gnss_rate=1.0)
+    assert res.stats["states"] == 23 and res.scale_factors.shape == (len(res.bias_t), 6)
+    assert res.state_sd.shape[1] == 23
+    s = nav.summarize(res, ds, outs)
+    assert s["smoothed"]["mean_max_horizontal_error_m"] < 0.5 * s["mean_max_horizontal_error_m"]
+    assert res.smoothed is not None
+    k = np.searchsorted(res.t, ds.gnss.t[0] + 135.0)
+    j = np.searchsorted(res.bias_t, res.t[k]) - 1
+    assert res.smoothed.sd_pos[k, 0] < res.state_sd[j, 0]
