@@ -157,13 +157,13 @@ def summarize(res: NavResult, ds: Dataset, outages: Any) -> dict:
     return s
 
 
-def nees(res: NavResult, ds: Dataset, windows: list | None = None) -> dict:
+def nees(res: NavResult, ds: Dataset, windows: list | None = None, inside: bool = True) -> dict:
     """Normalised estimation error squared of the position (3 dof) and velocity (3 dof)
     at the history epochs (every history_period) against the reference (truth, or the
     RTK-fixed GNSS epochs interpolated to them, whose own sds are added to P). Returns per part
     the mean, the two-sided 95 % bounds of the mean of N independent chi-square
     samples, and the fraction above the 95 % quantile of one (5 % when honest); within
-    `windows` only when given."""
+    `windows` only when given (outside them with inside=False)."""
     if len(res.bias_t) == 0:
         return {}
     tr, lat, lon, h, source = reference_track(ds)
@@ -220,7 +220,7 @@ def nees(res: NavResult, ds: Dataset, windows: list | None = None) -> dict:
     e_vel = v_sol - ref_v
     ok = at_ref & np.all(np.isfinite(e_vel), axis=1)
     if windows is not None:
-        ok &= in_windows(tq, windows)
+        ok &= in_windows(tq, windows) if inside else ~in_windows(tq, windows)
     out: dict = {"epochs": int(ok.sum()), "reference": source}
     for name, e, sl, r in (
         ("position", e_pos, slice(0, 3), sdp[:, [1, 0, 2]]),
@@ -560,6 +560,15 @@ def evaluate(ds: Dataset, cfg: NavConfig, plan: EvalPlan, **nav_kw: Any) -> dict
         "precision": cfg.precision,
         "lengths": {},
     }
+    nav0 = Navigator(ds, cfg, (), plan.gnss_rate, **nav_kw)
+    report["filter"] = {
+        "states": nav0.n,
+        "scale_factors": nav0.sf_on,
+        "process_noise_scale": nav0.q_scale,
+        "profile": nav0.prof.name,
+        "gyro_vibration": nav0.prof.gyro_vibration,
+        "accel_vibration": nav0.prof.accel_vibration,
+    }
     if plan.calibrate:
         ds, est = calibrate(ds, t0 + split)
         report["calibration"] = est
@@ -590,6 +599,7 @@ def evaluate(ds: Dataset, cfg: NavConfig, plan: EvalPlan, **nav_kw: Any) -> dict
             },
             "monte_carlo": mc,
             "nees_outages": nees(res, ds, windows),
+            "nees_outside": nees(res, ds, windows, inside=False),
             "nees_all": s["nees"],
             "misalignment_deg": s["misalignment_deg"],
             "gnss": s["gnss"],
@@ -615,6 +625,14 @@ def format_eval(r: dict) -> str:
             f" s, mounting pitch {m['pitch_deg']:.2f} deg, azimuth "
             f"{m['azimuth_deg']:.2f} deg"
         )
+    fl = r.get("filter")
+    if fl:
+        lines.append(
+            f"  filter: {fl['states']} states (scale factors "
+            f"{'on' if fl['scale_factors'] else 'off'}), process noise scale "
+            f"{fl['process_noise_scale']:g}, vibration factors {fl['gyro_vibration']:g} / "
+            f"{fl['accel_vibration']:g}"
+        )
     lines.append(
         f"  {'L s':>5} {'series n':>8} {'mean max m':>10} {'smoothed m':>10} "
         f"{'MC n':>5} {'MC mean':>8} {'MC median':>9} {'MC p95':>7} "
@@ -633,4 +651,20 @@ def format_eval(r: dict) -> str:
             f"{ne.get('position', {}).get('mean', math.nan):>8.2f} "
             f"{ne.get('velocity', {}).get('mean', math.nan):>8.2f}"
         )
+    lines.append(
+        "  NEES (3 dof) position / velocity: mean [95 % bounds of the mean], "
+        "fraction above the 95 % quantile"
+    )
+    for ln, e in r["lengths"].items():
+        for where in ("outages", "outside"):
+            ne = e.get(f"nees_{where}", {})
+            parts = []
+            for part in ("position", "velocity"):
+                x = ne.get(part)
+                if x:
+                    parts.append(
+                        f"{part} {x['mean']:.2f} [{x['bounds_95'][0]:.2f}, "
+                        f"{x['bounds_95'][1]:.2f}] {100 * x['fraction_above_95']:.0f} %"
+                    )
+            lines.append(f"  {ln:>5} s {where:>8}: " + "; ".join(parts))
     return "\n".join(lines)
