@@ -607,6 +607,10 @@ def write_generic(ds: Dataset, folder: Path | str) -> None:
         "name": ds.name,
         "imu": {"time_offset": 0.0},
         "gnss": {"velocity_window": ds.gnss_vel_window},
+        "filter": {
+            "scale_factors": ds.scale_factors,
+            "process_noise_scale": ds.process_noise_scale,
+        },
         "mounting": mount,
         "profile": prof,
     }

@@ -36,6 +36,8 @@ def test_generic_round_trip(generic):
     assert np.allclose(back.truth.rpy, ds.truth.rpy, atol=1e-9)
     assert back.mounting == ds.mounting and back.profile == ds.profile
     assert back.estimate_mounting == ds.estimate_mounting and back.source == "nav.toml"
+    assert back.scale_factors == ds.scale_factors
+    assert back.process_noise_scale == ds.process_noise_scale
 
 
 def test_generic_optional_gnss_columns_may_be_empty(tmp_path):

@@ -4,6 +4,8 @@ the turns and accelerations of the aided part, the following outage is better th
 with the 15-state filter, and the RTS smoother runs over the larger state."""
 
 import numpy as np
+import pytest
+from nav_fixtures import drive_dir  # noqa: F401  (pytest fixture)
 
 from ncu import nav
 from ncu.nav import simcheck
@@ -35,3 +37,33 @@ def test_scale_factor_states_with_mounting_states_and_the_smoother():
     k = np.searchsorted(res.t, ds.gnss.t[0] + 135.0)
     j = np.searchsorted(res.bias_t, res.t[k]) - 1
     assert res.smoothed.sd_pos[k, 0] < res.state_sd[j, 0]
+
+
+def test_filter_table_in_nav_toml():
+    """nav.toml's [filter] keys are checked like every other table."""
+    from ncu import data
+
+    data.check_settings(data.parse_override("filter.scale_factors=true"), "--set")
+    with pytest.raises(data.DataError, match="scale_factor"):
+        data.check_settings({"filter": {"scale_factor": True}}, "--set")
+
+
+@pytest.mark.slow
+def test_drive_nav_toml_holds_what_ncu_tune_chooses(drive_dir):  # noqa: F811
+    """`ncu tune` on the drive's first half (minutes: -m slow) chooses the values its
+    nav.toml holds."""
+    from ncu import data
+    from ncu.nav import tune
+
+    ds = data.load(drive_dir)
+    rep = tune.tune(ds)
+    assert rep["split_s"] == pytest.approx(274.5, abs=0.01)
+    prof = ds.profile
+    assert rep["settings"]["profile"] == {
+        "gyro_vibration": prof.gyro_vibration,
+        "accel_vibration": prof.accel_vibration,
+    }
+    assert rep["settings"]["filter"] == {
+        "process_noise_scale": ds.process_noise_scale,
+        "scale_factors": ds.scale_factors,
+    }
