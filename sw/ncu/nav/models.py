@@ -57,6 +57,11 @@ def _pad(H: np.ndarray, n: int) -> np.ndarray:
     return out
 
 
+def _mounting_states(n: int, mounting: bool | None) -> bool:
+    """Whether the mounting pitch and azimuth are states: as stated, else n > 15."""
+    return n > kalman.N_STATES if mounting is None else mounting
+
+
 def _cross(a: Any, b: Any) -> np.ndarray:
     ax, ay, az = (float(x) for x in a)
     bx, by, bz = (float(x) for x in b)
@@ -121,7 +126,7 @@ def nhc(
     rows = attitude.dcm_from_euler(*misalignment).T[axes]
     y, H15 = kalman.nhc_measurement(c_bl, sd.v, w_b, rows, levers)
     H = _pad(H15, n)
-    if n > kalman.N_STATES if mounting is None else mounting:
+    if _mounting_states(n, mounting):
         vb = c_bl.T @ sd.v
         u = np.array([vb + _cross(w_b, lv) for lv in levers])
         d = 1e-4
@@ -177,6 +182,6 @@ def heading(
     y = float(attitude.wrap_angle(az + mount_azimuth - track))
     H = np.zeros((1, n))
     H[0, 8] = 1.0
-    if n > kalman.N_STATES if mounting is None else mounting:
+    if _mounting_states(n, mounting):
         H[0, MOUNT.start + 1] = 1.0
     return Measurement("heading", np.array([y]), H, np.array([[(sd_v / sp) ** 2 + (2 * DEG) ** 2]]))

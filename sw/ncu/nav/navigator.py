@@ -1,6 +1,7 @@
 """The navigator: GNSS/INS integration of a `Dataset` with the closed-loop error-state
 Kalman filter (15 states, thesis §2.5, plus the mounting pitch and azimuth when they are
-estimated online), as an object with explicit state (`Navigator`: `run_until`, `fork`,
+estimated online, plus the gyro and accelerometer scale factors when asked: 21 states
+without the mounting's, as KF-GINS), as an object with explicit state (`Navigator`: `run_until`, `fork`,
 `result`).
 
 Loop (thesis §3.4): per IMU sample the sensor corrections (estimated biases) are
@@ -21,8 +22,10 @@ vehicle moves faster than `align_speed` (minus the mounting azimuth).
 Additions to the thesis' filter (`NavConfig.constraints=False` runs the plain thesis
 filter, GNSS position + velocity updates only): non-holonomic constraints (NHC) above
 `nhc_min_speed`, zero velocity and angular rate at standstill (detected causally), the
-mounting misalignment estimated online (pitch and azimuth states of the NHC), and GNSS
-integrity (`ncu.nav.gate.IntegrityGate`). The receiver's fix quality scales its sds.
+mounting misalignment estimated online (pitch and azimuth states of the NHC), optional
+scale-factor states (the corrected output is (raw - bias) / (1 + s) per axis; their F
+columns are the bias columns times the mean rate / specific force), and GNSS integrity
+(`ncu.nav.gate.IntegrityGate`). The receiver's fix quality scales its sds.
 
 Dependencies are explicit constructor arguments: `inverse(S, dtype=...)`, the 6x6 (and
 smaller) inverse of every gain (default `ncu.linalg.gauss_jordan_inv`, the bit-true
