@@ -1,8 +1,8 @@
 """The navigator: GNSS/INS integration of a `Dataset` with the closed-loop error-state
 Kalman filter (15 states, thesis §2.5, plus the mounting pitch and azimuth when they are
 estimated online, plus the gyro and accelerometer scale factors when asked: 21 states
-without the mounting's, as KF-GINS), as an object with explicit state (`Navigator`: `run_until`, `fork`,
-`result`).
+without the mounting's, as KF-GINS), as an object with explicit state (`Navigator`:
+`run_until`, `fork`, `result`).
 
 Loop (thesis §3.4): per IMU sample the sensor corrections (estimated biases) are
 applied and the 3D mechanization runs; the covariance is propagated every
