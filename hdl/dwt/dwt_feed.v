@@ -1,5 +1,5 @@
 // Filter-bank feed of dwt_db5_pipeline: turns the reader's word stream into the MAC
-// array's operations. Words enter a 4-word queue; a 10-word window shifts by two words
+// array's operations. Words enter an 8-word queue; a 10-word window shifts by two words
 // per window step; per window two dot products of 10 taps, each in P = 10 / C_MACS
 // phases of C_MACS products: analysis (w[e] = x[2o-8+e]) cA with h[9-e] and cD with
 // g[9-e]; synthesis (interleaved window cA[m], cD[m], ..., cA[m+4], cD[m+4]) the even
@@ -50,7 +50,8 @@ module dwt_feed #(
     input  wire [C_DATA_WIDTH+28:0]        thr_bias,
 
     // queue
-    input  wire                            q_inflight,   // a word on its way to q_push
+    input  wire                            q_inflight,   // a word on its way to q_push: in the RAM
+    input  wire                            q_staged,     // ... in the threshold stage
     input  wire                            q_push,
     input  wire [C_DATA_WIDTH+10:0]        q_word,
     output wire                            q_room,
@@ -134,6 +135,51 @@ module dwt_feed #(
         endcase
     endfunction
 
+    // per-level tables of the pass set-up, formed at elaboration (so no adder follows
+    // the level, which the frame machine decides in the same cycle): entry j of the
+    // analysis of level j (last window L_j - 1) and of the synthesis of level j (last
+    // window ceil(L_(j-1) / 2) - 1, L_(j-1) odd, the approximation base of level j - 1)
+    function [8*IW-1:0] tab_lwin_ana(input [8*IW-1:0] lens);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_lwin_ana[k*IW +: IW] = lens[k*IW +: IW] - 1'b1;
+            end
+        end
+    endfunction
+
+    function [8*IW-1:0] tab_lwin_syn(input [8*IW-1:0] lens);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_lwin_syn[k*IW +: IW] = ((lens[((k+7)%8)*IW +: IW] + 1'b1) >> 1) - 1'b1;
+            end
+        end
+    endfunction
+
+    function [7:0] tab_odd(input [8*IW-1:0] lens);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_odd[k] = lens[((k+7)%8)*IW];
+            end
+        end
+    endfunction
+
+    function [8*C_RA-1:0] tab_prev(input [8*C_RA-1:0] t);
+        integer k;
+        begin
+            for (k = 0; k < 8; k = k + 1) begin
+                tab_prev[k*C_RA +: C_RA] = t[((k+7)%8)*C_RA +: C_RA];
+            end
+        end
+    endfunction
+
+    localparam [8*IW-1:0]   LWIN_ANA = tab_lwin_ana(C_LENS);
+    localparam [8*IW-1:0]   LWIN_SYN = tab_lwin_syn(C_LENS);
+    localparam [7:0]        ODD_SYN  = tab_odd(C_LENS);
+    localparam [8*C_RA-1:0] ABASE_M1 = tab_prev(C_ABASES);
+
     function [IW-1:0] len_of(input [2:0] j);
         len_of = C_LENS[j*IW +: IW];
     endfunction
@@ -147,15 +193,22 @@ module dwt_feed #(
     endfunction
 
     // ---------------------------------------------------------------- queue
-    reg  [2:0]   q_cnt_q;
-    reg  [1:0]   q_rp_q, q_wp_q;
-    reg  [W-1:0] q_mem [0:3];
-    reg          pop2;
+    // QD words: a word read now arrives three cycles later (RAM, its output register,
+    // the threshold stage), so a one-word-per-cycle stream keeps three words on the
+    // way and needs room for two more beside a window step's pair
+    localparam integer QD = 8;
+    localparam integer QP = 3;              // pointer bits
+    reg  [QP:0]   q_cnt_q;
+    reg  [QP-1:0] q_rp_q, q_wp_q;
+    reg  [W-1:0]  q_mem [0:QD-1];
+    reg           pop2;
 
-    // words after this cycle, and the one on its way: room for the word read now,
-    // which arrives two cycles later
-    wire [3:0]   q_after = {1'b0, q_cnt_q} + {3'd0, q_push} - (pop2 ? 4'd2 : 4'd0);
-    wire [3:0]   q_held  = q_after + {3'd0, q_inflight};
+    // words after this cycle; the words held and on their way, counted before this
+    // cycle's pop (from registers only, off the sequencer's path): room for the word
+    // read now
+    wire [QP:0]   q_after = q_cnt_q + {{QP{1'b0}}, q_push} - (pop2 ? 4'd2 : 4'd0);
+    wire [QP+1:0] q_held  = {1'b0, q_cnt_q} + {{(QP+1){1'b0}}, q_push} +
+                            {{(QP+1){1'b0}}, q_inflight} + {{(QP+1){1'b0}}, q_staged};
 
     always @(posedge clk) begin
         if (adv && q_push) begin
@@ -165,21 +218,21 @@ module dwt_feed #(
 
     always @(posedge clk) begin
         if (rst) begin
-            q_cnt_q <= 3'd0;
-            q_rp_q  <= 2'd0;
-            q_wp_q  <= 2'd0;
+            q_cnt_q <= {(QP+1){1'b0}};
+            q_rp_q  <= {QP{1'b0}};
+            q_wp_q  <= {QP{1'b0}};
         end else if (adv) begin
-            q_cnt_q <= q_after[2:0];
-            q_rp_q  <= q_rp_q + (pop2 ? 2'd2 : 2'd0);
-            q_wp_q  <= q_wp_q + {1'b0, q_push};
+            q_cnt_q <= q_after;
+            q_rp_q  <= q_rp_q + (pop2 ? 3'd2 : 3'd0);
+            q_wp_q  <= q_wp_q + {{(QP-1){1'b0}}, q_push};
         end
     end
 
     wire [W-1:0] q_head0 = q_mem[q_rp_q];
     wire [W-1:0] q_head1 = q_mem[q_rp_q + 1'b1];
-    wire         q_two   = (q_cnt_q >= 3'd2);
+    wire         q_two   = (q_cnt_q >= 4'd2);
 
-    assign q_room = (q_held < 4'd4);
+    assign q_room = (q_held < QD[QP+1:0]);
 
     // ---------------------------------------------------------------- sequencer
     // per pass: 5 double shifts fill the window, then per window 2 dot products of P
@@ -188,7 +241,8 @@ module dwt_feed #(
     reg  [2:0]      prime_q, prime_d;
     reg  [PW-1:0]   ph_q, ph_d;
     reg  [IW-1:0]   win_q, win_d;
-    reg  [IW-1:0]   nwin_q, nwin_d;
+    reg  [IW-1:0]   lwin_q, lwin_d;        // index of the pass' last window
+    reg             last_q, last_d;        // win_q == lwin_q, registered
     reg             syn_q, syn_d;
     reg             skip_q, skip_d;
     reg  [C_RA-1:0] dst0_q, dst0_d;
@@ -198,9 +252,8 @@ module dwt_feed #(
     reg  [W*10-1:0] w_q;
     reg             issue;
 
-    wire [IW-1:0] syn_len  = len_of(start_lvl - 1'b1);
-    wire [IW-1:0] syn_nwin = (syn_len + 1'b1) >> 1;
-    wire          last_win = (win_q == nwin_q - 1'b1);
+    wire          last_win = last_q;
+    wire          next_last = (win_q + 1'b1 == lwin_q);   // after a window step
     wire          end_win  = (ph_q == PH_LAST) || (skip_q && last_win && ph_q == PH_MID);
     wire          med_load = (C_MEDIAN_STYLE == 1) && (mode == MODE_SOFT || mode == MODE_HARD);
 
@@ -209,7 +262,8 @@ module dwt_feed #(
         prime_d = prime_q;
         ph_d    = ph_q;
         win_d   = win_q;
-        nwin_d  = nwin_q;
+        lwin_d  = lwin_q;
+        last_d  = last_q;
         syn_d   = syn_q;
         skip_d  = skip_q;
         dst0_d  = dst0_q;
@@ -225,8 +279,9 @@ module dwt_feed #(
                     prime_d = prime_q + 1'b1;
                     if (prime_q == 3'd4) begin
                         cs_d  = C_RUN;
-                        ph_d  = {PW{1'b0}};
-                        win_d = {IW{1'b0}};
+                        ph_d   = {PW{1'b0}};
+                        win_d  = {IW{1'b0}};
+                        last_d = (lwin_q == {IW{1'b0}});
                     end
                 end
             end
@@ -238,7 +293,8 @@ module dwt_feed #(
                     end else if (q_two) begin
                         pop2  = 1'b1;
                         ph_d  = {PW{1'b0}};
-                        win_d = win_q + 1'b1;
+                        win_d  = win_q + 1'b1;
+                        last_d = next_last;
                     end else begin
                         cs_d = C_WAIT;
                     end
@@ -250,8 +306,9 @@ module dwt_feed #(
                 if (q_two) begin
                     pop2  = 1'b1;
                     cs_d  = C_RUN;
-                    ph_d  = {PW{1'b0}};
-                    win_d = win_q + 1'b1;
+                    ph_d   = {PW{1'b0}};
+                    win_d  = win_q + 1'b1;
+                    last_d = next_last;
                 end
             end
             default: ;
@@ -259,7 +316,7 @@ module dwt_feed #(
         if (ana_start) begin
             cs_d    = C_PRIME;
             prime_d = 3'd0;
-            nwin_d  = len_of(start_lvl);
+            lwin_d  = LWIN_ANA[start_lvl*IW +: IW];
             syn_d   = 1'b0;
             skip_d  = 1'b0;
             dst0_d  = abase_of(start_lvl);
@@ -270,11 +327,11 @@ module dwt_feed #(
         if (syn_start) begin
             cs_d    = C_PRIME;
             prime_d = 3'd0;
-            nwin_d  = syn_nwin;
+            lwin_d  = LWIN_SYN[start_lvl*IW +: IW];
             syn_d   = 1'b1;
-            skip_d  = syn_len[0];
-            dst0_d  = abase_of(start_lvl - 1'b1);
-            dst1_d  = abase_of(start_lvl - 1'b1);
+            skip_d  = ODD_SYN[start_lvl];
+            dst0_d  = ABASE_M1[start_lvl*C_RA +: C_RA];
+            dst1_d  = ABASE_M1[start_lvl*C_RA +: C_RA];
             kind0_d = (start_lvl == 3'd1) ? K_OUT : K_RAM;
             kind1_d = (start_lvl == 3'd1) ? K_OUT : K_RAM;
         end
@@ -285,7 +342,8 @@ module dwt_feed #(
             prime_q <= prime_d;
             ph_q    <= ph_d;
             win_q   <= win_d;
-            nwin_q  <= nwin_d;
+            lwin_q  <= lwin_d;
+            last_q  <= last_d;
             syn_q   <= syn_d;
             skip_q  <= skip_d;
             dst0_q  <= dst0_d;
