@@ -51,9 +51,13 @@ def test_eval_protocol_goals_on_the_recorded_drive(evaluation):
         else:
             assert e["series"]["mean_max_horizontal_error_m"] <= causal
         assert e["smoothed"]["mean_max_horizontal_error_m"] <= smoothed
+        # not over-confident: the mean NEES (3 dof) inside and outside the outages at or
+        # below the upper 95 % bound of its mean (the filter was at 7 to 11 inside
+        # outages before the process noise was derived from the first half)
         for part in ("position", "velocity"):
             for where in ("outages", "outside"):
-                assert e[f"nees_{where}"][part]["mean"] > 0
+                x = e[f"nees_{where}"][part]
+                assert 0 < x["mean"] <= x["bounds_95"][1], (ln, where, part, x)
         mc = e["monte_carlo"]
         assert mc["causal"]["n"] == len(mc["starts"]) >= 40
         assert np.allclose(np.diff(mc["starts"]), 5.0)
