@@ -3,6 +3,7 @@
 #   make sim                 lint + every cocotb test + sw tests (what CI runs)
 #   make test ARGS='...'     pytest only, e.g. ARGS='sim/test_fsl.py -k reset'
 #   make formal              SymbiYosys proofs in formal/ (ARGS='-k fsl_if' for some)
+#   make formal-deep         the deep formal tasks (whole kernel frames; CI's own step)
 #   SIM=verilator make sim   the same under Verilator (default: icarus)
 #   WAVES=1 make test ...    one waveform per test under sim_build/ (see README)
 
@@ -24,7 +25,7 @@ export SIM WAVES
 STAMP  := $(VENV)/.setup-stamp
 PYTEST := $(VENV)/bin/python -m pytest
 
-.PHONY: setup sim lint test formal nav latency area timing system report clean
+.PHONY: setup sim lint test formal formal-deep nav latency area timing system report clean
 
 setup: $(STAMP)
 
@@ -52,6 +53,14 @@ FORMAL_MUTATIONS = FORMAL_UNPATCHED_PASSED=1 $(PYTEST) -n 2 -m formal formal/tes
 formal: setup
 	$(FORMAL_PROOFS) $(ARGS)
 	$(FORMAL_MUTATIONS)
+
+# The deep tasks (formal/*.sby after `--`: whole kernel frames and UART frames, ABC's
+# bmc3), then the mutation test that each catches its injected bug; .ci/run's own step
+FORMAL_DEEP           = $(VENV)/bin/python tools/formal.py --deep
+FORMAL_DEEP_MUTATIONS = FORMAL_UNPATCHED_PASSED=1 $(PYTEST) -n 2 -m formal_deep formal/test_formal.py
+formal-deep: setup
+	$(FORMAL_DEEP) $(ARGS)
+	$(FORMAL_DEEP_MUTATIONS)
 
 # The main job: navigation on the built-in simulated drive (thesis setting: Kingston,
 # 75 Hz tactical IMU, 10 s aided then a 20 s GNSS outage); figures + summary in out/nav/

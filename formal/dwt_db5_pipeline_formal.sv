@@ -56,6 +56,10 @@ module dwt_db5_pipeline_formal #(
 );
 
     wire        s_read;
+    // deep tasks (F_ZERO_DATA = 1): the core reads constant 0 samples (headers stay
+    // free), so its sample memories and data registers hold constants that the .sby's
+    // opt removes; the assumption below states the same for the model's reading
+    wire [31:0] s_data_dut = (F_ZERO_DATA != 0 && !s_control) ? 32'd0 : s_data;
     wire        m_write;
     wire [31:0] m_data;
     wire        m_control;
@@ -65,7 +69,7 @@ module dwt_db5_pipeline_formal #(
         .C_MACS(C_MACS), .C_MEDIAN_STYLE(C_MEDIAN_STYLE), .C_MEM_STYLE(C_MEM_STYLE)
     ) dut (
         .FSL_Clk(clk), .FSL_Rst(rst),
-        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data),
+        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data_dut),
         .FSL_S_Control(s_control), .FSL_S_Exists(s_exists),
         .FSL_M_Clk(1'b0), .FSL_M_Write(m_write), .FSL_M_Data(m_data),
         .FSL_M_Control(m_control), .FSL_M_Full(m_full));
@@ -197,10 +201,15 @@ module dwt_db5_pipeline_formal #(
             assert (s_read == s_exists);
             assert (!m_write && !push);
         end
+        // the frame_live checks (labelled: the deep task keeps only live_* assertions)
         if (F_LIVE != 0) begin
-            if (push_dat) assert (f_push < f_exp);
-            if (push_st && f_pend) assert (f_push == f_exp);
-            assert (f_wait <= F_BOUND[9:0]);
+            if (push_dat) begin
+                live_len: assert (f_push < f_exp);
+            end
+            if (push_st && f_pend) begin
+                live_cnt: assert (f_push == f_exp);
+            end
+            live_wait: assert (f_wait <= F_BOUND[9:0]);
         end
     end
 
@@ -230,14 +239,26 @@ module dwt_db5_pipeline_formal #(
 
     // ------------------------------------------------------------------ covers
     always @(*) if (f_init && !rst) begin
-        if (F_DEEP != 0) begin
-            cover (f_done);
-            cover (f_trunc_rep && f_done);
-            cover (f_held && f_done);
-        end else begin
+        if (F_DEEP == 0) begin
             cover (f_trunc_rep);
             cover (f_bad_rep);
             cover (f_held);
+        end
+    end
+
+    // ------------------------------------------------------------------ deep reach
+    // F_DEEP = 1 (the frame_reach task, expect fail): a trace violating reach_frame is
+    // the witness of whole frames: an output frame of a good header completed
+    // (f_good_done: its status word pushed after its data words), a truncated frame
+    // reported (f_trunc_rep) and the output link full with a word waiting (f_held).
+    // The .sby removes every other assertion.
+    reg f_good_done = 1'b0;
+    always @(posedge clk) begin
+        if (f_init && !rst && push_st && f_pend && !f_bad) f_good_done <= 1'b1;
+    end
+    always @(*) if (f_init && !rst) begin
+        if (F_DEEP != 0) begin
+            reach_frame: assert (!(f_good_done && f_trunc_rep && f_held));
         end
     end
 

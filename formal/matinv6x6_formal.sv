@@ -58,6 +58,10 @@ module matinv6x6_formal #(
 );
 
     wire        s_read;
+    // deep tasks (F_ZERO_DATA = 1): the core reads constant 0 data, so its memories and
+    // data registers hold constants that the .sby's opt removes (the solver sees only
+    // the control); the assumption below states the same for the other tasks' reading
+    wire [31:0] s_data_dut = (F_ZERO_DATA != 0) ? 32'd0 : s_data;
     wire        m_write;
     wire [31:0] m_data;
     wire        m_control;
@@ -69,7 +73,7 @@ module matinv6x6_formal #(
         .C_DIV_LATENCY(C_DIV_LATENCY), .C_MEM_STYLE(C_MEM_STYLE)
     ) dut (
         .FSL_Clk(clk), .FSL_Rst(rst),
-        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data),
+        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data_dut),
         .FSL_S_Control(s_control), .FSL_S_Exists(s_exists),
         .FSL_M_Clk(1'b0), .FSL_M_Write(m_write), .FSL_M_Data(m_data),
         .FSL_M_Control(m_control), .FSL_M_Full(m_full));
@@ -173,7 +177,10 @@ module matinv6x6_formal #(
             assert (s_read == s_exists);
             assert (!m_write);
         end
-        if (F_LIVE != 0) assert (f_wait <= F_BOUND[8:0]);
+        // the frame_live bound (labelled: the deep task keeps only live_* assertions)
+        if (F_LIVE != 0) begin
+            live_wait: assert (f_wait <= F_BOUND[8:0]);
+        end
     end
 
     // ------------------------------------------------------------------ invariants
@@ -236,16 +243,23 @@ module matinv6x6_formal #(
     end
 
     // ------------------------------------------------------------------ covers
-    // F_DEEP = 1: the covers of a whole frame; 0: those of the input
-    // side, reached in a few clocks (a restart counted, a stray run counted once)
+    // F_DEEP = 0: the covers of the input side, reached in a few clocks (a restart
+    // counted, a stray run counted once)
     always @(*) if (f_init && !rst) begin
-        if (F_DEEP != 0) begin
-            cover (f_done);
-            cover (f_trunc_rep);
-            cover (f_held);
-        end else begin
+        if (F_DEEP == 0) begin
             cover (f_open && f_disc == 8'd2 && !f_stray);
             cover (f_open && f_cnt == 6'd3 && f_disc == 8'd1);
+        end
+    end
+
+    // ------------------------------------------------------------------ deep reach
+    // F_DEEP = 1 (the frame_reach task, expect fail): a trace violating reach_frame is
+    // the witness of a whole frame: a status word written (f_done) that reports a
+    // truncated frame (f_trunc_rep: discard count nonzero), after an output word was
+    // held off by FSL_M_Full (f_held). The .sby removes every other assertion.
+    always @(*) if (f_init && !rst) begin
+        if (F_DEEP != 0) begin
+            reach_frame: assert (!(f_done && f_trunc_rep && f_held));
         end
     end
 

@@ -3,11 +3,13 @@
 For every entry of MUTANTS the test copies hdl/ and formal/ to a temporary tree, applies
 one textual patch to one RTL file (the patched text must occur exactly once), runs that
 proof's task there with tools/formal.py and checks that it no longer passes: FAIL (a
-counterexample trace from reset within the depth) or UNKNOWN (the induction step fails:
-the bug breaks an invariant the proof needs), never ERROR (a patch that does not even
-elaborate proves nothing). The same task on the unpatched copy must PASS; `make formal`
-has just run every unpatched proof and sets FORMAL_UNPATCHED_PASSED=1, so the test skips
-that repetition there.
+counterexample trace from reset within the depth), UNKNOWN (the induction step fails:
+the bug breaks an invariant the proof needs) or, for a reach task, UNREACHED (no trace
+to its target within the depth), never ERROR (a patch that does not even elaborate
+proves nothing). The same task on the unpatched copy must PASS; `make formal` and
+`make formal-deep` have just run every unpatched proof and set
+FORMAL_UNPATCHED_PASSED=1, so the test skips that repetition there. The mutants of the
+deep tasks (formal/*.sby after `--`) are marked formal_deep (make formal-deep).
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ class Mutant:
     old: str
     new: str
     bug: str
+    deep: bool = False
 
 
 MUTANTS = [
@@ -188,6 +191,26 @@ MUTANTS = [
 ]
 
 
+DEEP_MUTANTS = [
+    Mutant(
+        "matinv6x6:frame_reach",
+        "hdl/matinv/matinv_frame_tx.v",
+        "assign m_write     = (cnt_q != {(QW+1){1'b0}}) && !m_full;",
+        "assign m_write     = (cnt_q != {(QW+1){1'b0}}) && !m_full && !qc_q[rp_q];",
+        "the status word never leaves the output queue (no frame is ever answered)",
+        deep=True,
+    ),
+    Mutant(
+        "matinv6x6:frame_live",
+        "hdl/matinv/matinv_frame_tx.v",
+        "{{(QW+1){1'b0}}, v2_q}) <\n                         QD[QW+1:0];",
+        "{{(QW+1){1'b0}}, v2_q}) <\n                         {{QW{1'b0}}, 1'b1};",
+        "the transmitter reads a word only when its queue is empty (the answer 3x slower)",
+        deep=True,
+    ),
+]
+
+
 def copy_tree(dst: Path) -> None:
     for sub in ("hdl", "formal", "tools"):
         shutil.copytree(REPO / sub, dst / sub, ignore=shutil.ignore_patterns("__pycache__"))
@@ -208,8 +231,14 @@ def run_task(root: Path, task: str) -> str:
     return m.group(1)
 
 
-@pytest.mark.formal
-@pytest.mark.parametrize("mutant", MUTANTS, ids=[f"{m.task}-{i}" for i, m in enumerate(MUTANTS)])
+@pytest.mark.parametrize(
+    "mutant",
+    [
+        pytest.param(m, marks=pytest.mark.formal_deep if m.deep else pytest.mark.formal)
+        for m in MUTANTS + DEEP_MUTANTS
+    ],
+    ids=[f"{m.task}-{i}" for i, m in enumerate(MUTANTS + DEEP_MUTANTS)],
+)
 def test_mutant_fails(mutant: Mutant, tmp_path: Path) -> None:
     copy_tree(tmp_path)
     if os.environ.get("FORMAL_UNPATCHED_PASSED") != "1":
@@ -219,6 +248,7 @@ def test_mutant_fails(mutant: Mutant, tmp_path: Path) -> None:
     assert text.count(mutant.old) == 1, f"patch text not found once in {mutant.path}"
     target.write_text(text.replace(mutant.old, mutant.new))
     result = run_task(tmp_path, mutant.task)
-    assert result in ("FAIL", "UNKNOWN"), (
-        f"{mutant.task} with bug '{mutant.bug}': {result} (expected FAIL or UNKNOWN)"
+    stopped = ("FAIL", "UNKNOWN", "UNREACHED") if mutant.deep else ("FAIL", "UNKNOWN")
+    assert result in stopped, (
+        f"{mutant.task} with bug '{mutant.bug}': {result} (expected one of {stopped})"
     )

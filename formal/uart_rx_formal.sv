@@ -26,7 +26,9 @@ module uart_rx_formal #(
     parameter integer F_RATE_MIN = 241,    // -5.86 %
     parameter integer F_RATE_MAX = 267,    // +4.30 % (268, +4.69 %, fails: below)
     // idle ticks between the end of a stop bit and the next start bit
-    parameter integer F_GAP      = 16
+    parameter integer F_GAP      = 16,
+    // 1: the deep reach targets below (the n81_reach_* tasks)
+    parameter integer F_DEEP     = 0
 ) (
     input wire       clk,
     input wire       rst,
@@ -192,6 +194,17 @@ module uart_rx_formal #(
         cover (valid && f_rate == F_RATE_MIN);
         cover (valid && f_rate == F_RATE_MAX);
         cover (f_frames == 2'd1 && start);           // a second frame after the first
+    end
+
+    // ------------------------------------------------------------------ deep reach
+    // F_DEEP = 1 (the n81_reach_* tasks, expect fail; each keeps one of these and
+    // removes every other assertion): a trace violating one is the witness of a frame
+    // received at the slowest / fastest rate, then a second frame started
+    always @(*) if (f_init && !rst && !f_rst_past) begin
+        if (F_DEEP != 0) begin
+            reach_slow: assert (!(f_frames == 2'd1 && start && f_rate == F_RATE_MIN[8:0]));
+            reach_fast: assert (!(f_frames == 2'd1 && start && f_rate == F_RATE_MAX[8:0]));
+        end
     end
 
 endmodule
