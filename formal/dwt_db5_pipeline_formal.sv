@@ -252,7 +252,10 @@ module dwt_db5_pipeline_formal #(
     // (f_good_done: its status word pushed after its data words), a truncated frame
     // reported (f_trunc_rep) and the output link full with a word waiting (f_held).
     // The .sby removes every other assertion.
+    // The search is narrowed (a witness under narrower inputs is still one): no reset
+    // after the first, the input link never empty.
     reg f_good_done = 1'b0;
+    always @(*) if (F_DEEP != 0 && f_init) assume (!rst && s_exists);
     always @(posedge clk) begin
         if (f_init && !rst && push_st && f_pend && !f_bad) f_good_done <= 1'b1;
     end

@@ -208,6 +208,38 @@ DEEP_MUTANTS = [
         "the transmitter reads a word only when its queue is empty (the answer 3x slower)",
         deep=True,
     ),
+    Mutant(
+        "dwt_db5_pipeline:frame_reach",
+        "hdl/dwt/dwt_frame.v",
+        "            S_ANA: begin\n                if (pass_done) begin",
+        "            S_ANA: begin\n                if (pass_done && 1'b0) begin",
+        "the end of an analysis pass never seen (every good frame hangs, none answered)",
+        deep=True,
+    ),
+    Mutant(
+        "dwt_db5_pipeline:frame_live",
+        "hdl/dwt/dwt_frame.v",
+        "                if (rd_idle) begin\n                    state_d = S_STATUS;",
+        "                if (rd_idle && 1'b0) begin\n                    state_d = S_STATUS;",
+        "the coefficient dump never ends (mode 3 frames never answered)",
+        deep=True,
+    ),
+    Mutant(
+        "uart_rx:n81_reach_slow",
+        "hdl/uart/uart_rx.v",
+        "                            valid_q <= 1'b1;",
+        "                            valid_q <= (bit_q == 4'd0);",
+        "no frame is ever flagged valid",
+        deep=True,
+    ),
+    Mutant(
+        "uart_rx:n81_reach_fast",
+        "hdl/uart/uart_rx.v",
+        "localparam integer ARM_TICKS = 16 * FB;",
+        "localparam integer ARM_TICKS = 16 * FB + 200;",
+        "the receiver arms after 360 idle ticks instead of 160 (no frame in reach)",
+        deep=True,
+    ),
 ]
 
 

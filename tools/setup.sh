@@ -8,10 +8,10 @@ python=${2:-python3}
 cd "$(dirname "$0")/.."
 
 # ---- system tools -----------------------------------------------------------------
-# command -> Debian package
-declare -A pkg=([iverilog]=iverilog [yosys]=yosys [g++]=g++ [gcc]=gcc [make]=make)
+# command -> Debian package (yosys-abc: ABC for the deep formal tasks, tools/yosys_abc.py)
+declare -A pkg=([iverilog]=iverilog [yosys]=yosys [yosys-abc]=yosys [g++]=g++ [gcc]=gcc [make]=make)
 missing=()
-for cmd in iverilog yosys g++ gcc make; do
+for cmd in iverilog yosys yosys-abc g++ gcc make; do
     command -v "$cmd" >/dev/null 2>&1 || missing+=("${pkg[$cmd]}")
 done
 if [ ${#missing[@]} -gt 0 ]; then

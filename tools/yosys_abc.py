@@ -2,7 +2,8 @@
 """ABC for SymbiYosys' abc engines (`sby --abc tools/yosys_abc.py`): Debian's yosys-abc.
 
 YoWASP ships no ABC executable, so the `abc bmc3` / `abc pdr` engines of formal/*.sby run
-Debian's `yosys-abc` (package yosys, installed by tools/setup.sh). That ABC is older than
+Debian's `yosys-abc` (package yosys, installed by tools/setup.sh; `berkeley-abc`, the
+same program, where a Debian release ships it alone). That ABC is older than
 YoWASP's SymbiYosys expects, and this wrapper bridges the two differences:
   - `pdr -l` (added later) is dropped from the command;
   - `write_cex -a FILE` writes an AIGER witness without the `1` / `b0` header and with a
@@ -32,7 +33,9 @@ def fix_witness(path: str) -> None:
 
 
 def main(argv: list[str]) -> int:
-    abc = os.environ.get("NCU_YOSYS_ABC") or shutil.which("yosys-abc")
+    abc = (
+        os.environ.get("NCU_YOSYS_ABC") or shutil.which("yosys-abc") or shutil.which("berkeley-abc")
+    )
     if abc is None:
         print("yosys_abc.py: no yosys-abc (Debian package yosys: make setup)", file=sys.stderr)
         return 127
