@@ -253,9 +253,13 @@ module dwt_db5_pipeline_formal #(
     // reported (f_trunc_rep) and the output link full with a word waiting (f_held).
     // The .sby removes every other assertion.
     // The search is narrowed (a witness under narrower inputs is still one): no reset
-    // after the first, the input link never empty.
+    // after the first, the input link never empty, every header 0x31 (tag 0, mode 3:
+    // the coefficients, 1 level: the shortest answer).
     reg f_good_done = 1'b0;
-    always @(*) if (F_DEEP != 0 && f_init) assume (!rst && s_exists);
+    always @(*) if (F_DEEP != 0 && f_init) begin
+        assume (!rst && s_exists);
+        if (s_control) assume (s_data == 32'h31);
+    end
     always @(posedge clk) begin
         if (f_init && !rst && push_st && f_pend && !f_bad) f_good_done <= 1'b1;
     end
