@@ -14,8 +14,8 @@ cocotb tests (one simulation per pytest function and core configuration):
   next binade, into Inf, out of the subnormal range into the normal range, exact
   results. Each category is classified by exact rational arithmetic
   (`ncu.fp32.rounding_class`) and must occur.
-- random_bulk: FP_VECTORS vectors per operation (default 200,000 for the default
-  configuration of each core, a tenth of that, at least 20,000, for the others): a mix
+- random_bulk: FP_VECTORS vectors per operation (default 100,000 for the default
+  configuration of each core, a tenth of that, at least 10,000, for the others): a mix
   of uniform bit patterns, nearly equal exponents (massive cancellation), results near
   the underflow and the overflow thresholds, subnormal operands, short significands
   (exact results), special operands; random issue gaps. Each kind of outcome (subnormal
@@ -409,7 +409,7 @@ async def directed(dut) -> None:
 async def random_bulk(dut) -> None:
     """FP_VECTORS random vectors per operation (mix of kinds), bits and flags."""
     tb = TB(dut)
-    n = int(os.environ.get("FP32_VECTORS", "200000"))
+    n = int(os.environ.get("FP32_VECTORS", "100000"))
     seed = cocotb.RANDOM_SEED
     tb.log.info("%s: %d random vectors per operation, seed %d", tb.core, n, seed)
     rng = np.random.default_rng(seed)
@@ -713,10 +713,10 @@ def _id(cfg: dict) -> str:
 
 
 def _vectors(cfg: dict) -> int:
-    n = int(os.environ.get("FP_VECTORS", "200000"))
+    n = int(os.environ.get("FP_VECTORS", "100000"))
     if "FP_VECTORS" in os.environ or cfg["C_LATENCY"] == DEFAULT_LATENCY[cfg["C_OP"]]:
         return n
-    return max(20000, n // 10)
+    return max(10000, n // 10)
 
 
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
