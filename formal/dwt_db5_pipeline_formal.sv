@@ -28,9 +28,11 @@
 // data push, f_push = f_exp at the status word) and a complete frame answered within
 // F_BOUND clocks with FSL_M_Full = 0. These depend on the read, feed and MAC pipelines,
 // which this proof deliberately does not constrain, so they are checked to a bound.
-// Covers (F_DEEP = 1): an output frame completed, a truncated frame reported, the output
-// link full with a word waiting; (F_DEEP = 0) a truncated frame's status word, a bad
-// header's frame consumed and answered, the output link full with a word waiting.
+// Covers (F_DEEP = 0): a truncated frame's status word, a bad header's frame consumed
+// and answered, the output link full with a word waiting. With F_DEEP = 1 (the
+// frame_reach task) one reach target instead: a good header's output frame completed, a
+// truncated frame reported, the output link full with a word waiting; a trace
+// violating reach_frame is its witness.
 
 `default_nettype none
 
@@ -43,8 +45,9 @@ module dwt_db5_pipeline_formal #(
     parameter integer C_MEM_STYLE    = 2,
     parameter integer F_LIVE         = 0,
     parameter integer F_BOUND        = 200,
-    // 1: the input data are 0 except the header's fields (the deep cover task)
+    // 1: the input data are 0 except the header's fields (the reach task)
     parameter integer F_ZERO_DATA    = 0,
+    // 1: the reach target of whole frames (see below)
     parameter integer F_DEEP         = 0
 ) (
     input wire        clk,

@@ -26,9 +26,10 @@
 // With F_LIVE = 1 (a bounded check, not induction): a complete frame is answered within
 // F_BOUND clocks with FSL_M_Full = 0 (the answer's progress depends on the pipeline,
 // which this proof deliberately does not constrain).
-// Covers (F_DEEP = 1, a whole frame deep): a frame completed (its status word
-// written), a truncated frame reported (a status word with a nonzero discard count), a
-// write held off by FSL_M_Full; (F_DEEP = 0) a restart and a stray run counted.
+// Covers (F_DEEP = 0): a restart and a stray run counted. With F_DEEP = 1 (the
+// frame_reach task, a whole frame deep) one reach target instead: a status word written
+// that reports a truncated frame (a nonzero discard count), after a write held off by
+// FSL_M_Full; a trace violating reach_frame is its witness.
 
 `default_nettype none
 
@@ -43,10 +44,10 @@ module matinv6x6_formal #(
     parameter integer C_MEM_STYLE   = 2,
     parameter integer F_LIVE        = 0,
     parameter integer F_BOUND       = 200,
-    // 1: the input data are 0 (the cover task: a witness needs no particular data, and
-    // constant data keep the deep search fast)
+    // 1: the input data are 0 (the reach task: a witness needs no particular data, and
+    // constant data make the data path constant)
     parameter integer F_ZERO_DATA   = 0,
-    // 1: the covers of a whole frame (see below)
+    // 1: the reach target of a whole frame (see below)
     parameter integer F_DEEP        = 0
 ) (
     input wire        clk,

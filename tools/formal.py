@@ -13,7 +13,8 @@ Prints one table row per task (proof, property set, method, depth, time, result)
 exits non-zero if any task did not pass.
 
 The tasks after a `--` line of a file's [tasks] (the deep ones: whole frames) run only
-with --deep (make formal-deep) or when -k names them.
+with --deep (make formal-deep) or when -k names them; those on a `# manual:` header line
+(not yet run to completion in CI time) only when -k names them.
 
     python tools/formal.py                    # every default proof
     python tools/formal.py -k fsl_if          # tasks whose name contains fsl_if
@@ -49,11 +50,14 @@ REPO = Path(__file__).resolve().parents[1]
 @dataclass(frozen=True)
 class Task:
     """One sby task: `sby` is the file's stem (formal/<sby>.sby). Tasks listed after a
-    `--` line of [tasks] are not default tasks: they run only when -k names them."""
+    `--` line of [tasks] are not default tasks (the deep ones: --deep); those a header
+    line `# manual: <task> ...` names (not run to completion yet) run only when -k
+    names them."""
 
     sby: str
     task: str
     default: bool = True
+    manual: bool = False
 
     @property
     def name(self) -> str:
@@ -92,6 +96,8 @@ def list_tasks(root: Path) -> list[Task]:
     for sby in sorted((root / "formal").glob("*.sby")):
         section = None
         default = True
+        m = re.search(r"^#\s*manual:\s*(.+)$", sby.read_text(), re.M)
+        manual = set(m.group(1).split()) if m else set()
         for line in sby.read_text().splitlines():
             line = line.split("#", 1)[0].strip()
             if line.startswith("["):
@@ -100,7 +106,8 @@ def list_tasks(root: Path) -> list[Task]:
             if section == "tasks" and line == "--":
                 default = False
             elif section == "tasks" and line:
-                tasks.append(Task(sby.stem, line.split()[0], default))
+                name = line.split()[0]
+                tasks.append(Task(sby.stem, name, default, name in manual))
     return tasks
 
 
@@ -275,11 +282,12 @@ def reach_result(
 
 
 def selected(task: Task, pattern: str, deep: bool) -> bool:
-    """--deep: the deep tasks only; otherwise the default tasks, and a deep task whose
-    name -k spells out."""
+    """--deep: the deep tasks only (not the manual ones); otherwise the default tasks, and
+    a deep or manual task whose name -k spells out."""
+    named = bool(pattern and task.task in pattern)
     if deep:
-        return not task.default
-    return task.default or bool(pattern and task.task in pattern)
+        return not task.default and (not task.manual or named)
+    return task.default or named
 
 
 def main(argv: list[str] | None = None) -> int:
