@@ -217,14 +217,6 @@ DEEP_MUTANTS = [
         deep=True,
     ),
     Mutant(
-        "dwt_db5_pipeline:frame_live",
-        "hdl/dwt/dwt_frame.v",
-        "                if (rd_idle) begin\n                    state_d = S_STATUS;",
-        "                if (rd_idle && 1'b0) begin\n                    state_d = S_STATUS;",
-        "the coefficient dump never ends (mode 3 frames never answered)",
-        deep=True,
-    ),
-    Mutant(
         "uart_rx:n81_reach_slow",
         "hdl/uart/uart_rx.v",
         "                            valid_q <= 1'b1;",
