@@ -10,8 +10,8 @@
 // and C_OPERAND_REG = 1 registers the operands in front of the multipliers. dum =
 // m[r][c] comes from the op's first read (the group holding column c). The scaled pivot
 // row m[c][*] is caught at the multiplier outputs into a small buffer (LUT RAM, or a
-// register with one group), or forwarded straight from them to the first elim. Every
-// result reaches the write-back (wb_*) exactly C_OPERAND_REG + C_MUL_LATENCY +
+// register with one group), or, with 2+ lanes, forwarded straight from them to the first
+// elim. Every result reaches the write-back (wb_*) exactly C_OPERAND_REG + C_MUL_LATENCY +
 // C_ADD_LATENCY clocks after its operand stage. The tags' valid bits are the truth (the
 // units' own out_valid is not used): kill (a frame start) empties the pipelines.
 //
@@ -98,6 +98,11 @@ module matinv_lanes #(
     localparam integer R  = C_READ_REG;
     localparam integer P  = C_OPERAND_REG;
     localparam [2:0] L3 = L[2:0];
+    // 1: the scaled pivot row may be forwarded from the multiplier outputs to the first
+    // elim (matinv_seq's PROW_WAIT starts the elim then); not with 1 lane, where the
+    // multiplexer would cost a fifth of the core's Spartan-3 LUTs (the smallest
+    // configuration's budget) and the elim waits one clock per step instead
+    localparam integer FWD = (L >= 2 && G <= M + P) ? 1 : 0;
 
     localparam [31:0] F_ONE      = 32'h3F80_0000;
     localparam [31:0] F_NEG_ZERO = 32'h8000_0000;
@@ -217,7 +222,7 @@ module matinv_lanes #(
     wire [31:0]   op_dum = op_first ? lane32(op_rd, lane_of(op_step)) : dum_q;
     // scaled pivot word leaving the multipliers now (forwarded to the first elim; only
     // possible when an elim can start before the scale has issued all its groups)
-    wire          fwd    = (G <= M + P) && mo_valid && mo_kind == K_SCALE &&
+    wire          fwd    = (FWD != 0) && mo_valid && mo_kind == K_SCALE &&
                            mo_grp == op_grp;
     // the reciprocal leaving the divider now (a scale started before it arrived)
     wire [31:0]   op_pivinv = (C_BYPASS != 0 && recip_now && recip_now_step == op_step)

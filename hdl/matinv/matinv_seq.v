@@ -72,8 +72,12 @@ module matinv_seq #(
     localparam [2:0] STEP_END = 3'd6;     // every row op issued
     localparam [2:0] ROW_LOADED = 3'd1;
     // an elim may start this many clocks after its scale: its first operands meet the
-    // scale's first products at the multiplier outputs
-    localparam [7:0] PROW_WAIT = C_MUL_LATENCY[7:0] + C_OPERAND_REG[7:0] - 8'd1;
+    // scale's first products at the multiplier outputs (forwarded, matinv_lanes' FWD,
+    // 2+ lanes), or one clock later, from the scaled-row buffer they were written into
+    // (1 lane: the forwarding multiplexer would cost more LUTs than the one clock per
+    // step it saves)
+    localparam [7:0] PROW_WAIT = C_MUL_LATENCY[7:0] + C_OPERAND_REG[7:0] -
+                                 ((C_LANES >= 2) ? 8'd1 : 8'd0);
 
     // column j -> its group, j / C_LANES (3 bits per column)
     localparam [17:0] GRP_TAB = (C_LANES == 1) ? {3'd5, 3'd4, 3'd3, 3'd2, 3'd1, 3'd0} :
