@@ -15,18 +15,23 @@
 //
 // Block diagram (one clock; every register advances when the output stage's adv = 1):
 //
-//   FSL in -> dwt_frame ----(samples)----> ram_sdp <--(results)---+
-//              |  (pass starts)             | read                |
-//              v                            v                     |
-//           dwt_reader --(addresses)--> RAM word -> dwt_threshold -> dwt_feed -> dwt_mac
+//   FSL in -> dwt_frame --(samples)--> input buffer (ram_sdp)
+//              |  (pass starts)             | read (level-1 analysis)
+//              |                            v
+//              |            ram_sdp ----> RAM word <--(results)----------------+
+//              |            ^ read          |                                  |
+//              v            |               v                                  |
+//           dwt_reader --(addresses)   dwt_threshold -> dwt_feed -> dwt_mac ---+
 //              |                            | (dump)       ^  (T_j op) ^        |
 //              |                            v              +-----------+--------+
 //              +-------------------------> dwt_out <---- (samples) -------------+
 //                                             |
 //                                          FSL out
 //
-// - dwt_frame: FSL framing and the sequence of passes of a frame;
-// - ram_sdp: the window, the detail coefficients of every level and the approximations;
+// - dwt_frame: FSL framing, the receiver and the sequence of passes of a frame;
+// - input buffer: the window; the level-1 analysis reads each sample once it is written,
+//   and the next frame is received while this one's later passes run;
+// - ram_sdp: the detail coefficients of every level and the approximations;
 // - dwt_reader: the read addresses of a pass (symmetric extension, interleaving, dump);
 // - dwt_threshold: median of |cD_j|, T_j, soft / hard thresholding of cD on its way;
 // - dwt_feed: queue, window and the filter taps for the C_MACS multipliers;
@@ -90,9 +95,10 @@ module dwt_db5_pipeline #(
     localparam integer L4 = (L3 + 9) / 2;
     localparam integer L5 = (L4 + 9) / 2;
 
-    // RAM map: [0, N) the window, later the even-level approximations (cA_2, cA_4, r_2,
-    // r_4); cD_j at DBj; [PB, PB + L1) the odd-level approximations (cA_1, cA_3, ...)
-    localparam integer DB1 = L0;
+    // RAM map (the window is in the input buffer): [0, L2) the even-level
+    // approximations (cA_2, cA_4, r_2, r_4); cD_j at DBj; [PB, PB + L1) the odd-level
+    // approximations (cA_1, cA_3, ...)
+    localparam integer DB1 = (C_MAX_LEVELS >= 2) ? L2 : 0;
     localparam integer DB2 = DB1 + L1;
     localparam integer DB3 = DB2 + L2;
     localparam integer DB4 = DB3 + L3;
@@ -102,6 +108,7 @@ module dwt_db5_pipeline #(
                              (C_MAX_LEVELS == 3) ? DB4 : (C_MAX_LEVELS == 4) ? DB5 : DB6;
     localparam integer DEPTH = PB + L1;
     localparam integer RA = $clog2(DEPTH);          // RAM address
+    localparam integer BA = $clog2(C_WINDOW);       // input buffer address
     localparam integer MW = $clog2(L1 + 1);         // median index / count
     localparam integer TW = 2 + RA + MW;            // MAC tag: kind, address, index
     localparam integer TAG_IDX  = 0;                // dwt_feed's tag fields
@@ -159,8 +166,9 @@ module dwt_db5_pipeline #(
     wire            adv;                 // the whole core advances this cycle
     // frame machine
     wire            smp_we;
-    wire [RA-1:0]   smp_addr;
-    wire [W-1:0]    smp_word;
+    wire [D-1:0]    smp_word;
+    wire [RA-1:0]   smp_cnt;
+    wire            smp_all;
     wire            ana_start, syn_start, dump_start, med_start, thr_issue;
     wire [2:0]      start_lvl, lvl, levels;
     wire [1:0]      mode;
@@ -169,6 +177,9 @@ module dwt_db5_pipeline #(
     // reader and RAM
     wire [RA-1:0]   rd_addr;
     wire [W-1:0]    rd_data;
+    wire [D-1:0]    buf_data;
+    wire            rd_win;
+    reg             win_q;               // the RAM word being read is the buffer's
     reg  [W-1:0]    rd_word_q;
     wire            q_inflight, w_queue, w_thr, w_dump, w_med, rd_idle;
     // threshold unit
@@ -224,7 +235,8 @@ module dwt_db5_pipeline #(
         .clk(FSL_Clk), .rst(FSL_Rst), .adv(adv),
         .s_exists(FSL_S_Exists), .s_control(FSL_S_Control), .s_data(FSL_S_Data),
         .s_read(FSL_S_Read),
-        .smp_we(smp_we), .smp_addr(smp_addr), .smp_word(smp_word),
+        .smp_we(smp_we), .smp_word(smp_word),
+        .smp_cnt(smp_cnt), .smp_all(smp_all),
         .ana_start(ana_start), .syn_start(syn_start), .dump_start(dump_start),
         .med_start(med_start), .thr_issue(thr_issue),
         .start_lvl(start_lvl), .lvl(lvl), .levels(levels), .mode(mode),
@@ -243,15 +255,34 @@ module dwt_db5_pipeline #(
         .clk(FSL_Clk), .rst(FSL_Rst), .adv(adv),
         .ana_start(ana_start), .syn_start(syn_start), .dump_start(dump_start),
         .med_start(med_start), .start_lvl(start_lvl), .lvl(lvl), .levels(levels),
+        .smp_cnt(smp_cnt), .smp_all(smp_all),
         .q_room(q_room), .med_rd_req(med_rd_req), .med_rd_idx(med_rd_idx),
-        .rd_addr(rd_addr), .q_inflight(q_inflight),
+        .rd_addr(rd_addr), .rd_win(rd_win), .q_inflight(q_inflight),
         .w_queue(w_queue), .w_thr(w_thr), .w_dump(w_dump), .w_med(w_med),
         .idle(rd_idle)
     );
 
-    // one write port: samples while a frame arrives, filter outputs afterwards; a pass
-    // reads one region and writes others, and the words read while the reader is idle
-    // are not used: no read of a word at the edge that writes it (C_RW_CHECK = 0)
+    // the window: written by the receiver, read by the level-1 analysis only after each
+    // sample's write edge (and the next frame is written only after that pass), so no
+    // read of a word at the edge that writes it (C_RW_CHECK = 0)
+    ram_sdp #(
+        .C_WIDTH(D),
+        .C_DEPTH(C_WINDOW),
+        .C_MEM_STYLE(C_MEM_STYLE),
+        .C_RW_CHECK(0)
+    ) u_buf (
+        .clk(FSL_Clk),
+        .wr_en(adv && smp_we),
+        .wr_addr(smp_cnt[BA-1:0]),
+        .wr_data(smp_word),
+        .rd_en(adv),
+        .rd_addr(rd_addr[BA-1:0]),
+        .rd_data(buf_data)
+    );
+
+    // filter outputs; a pass reads one region and writes others, and the words read
+    // while the reader is idle are not used: no read of a word at the edge that writes
+    // it (C_RW_CHECK = 0)
     ram_sdp #(
         .C_WIDTH(W),
         .C_DEPTH(DEPTH),
@@ -259,18 +290,20 @@ module dwt_db5_pipeline #(
         .C_RW_CHECK(0)
     ) u_ram (
         .clk(FSL_Clk),
-        .wr_en(adv && (smp_we || res_ram)),
-        .wr_addr(smp_we ? smp_addr : res_addr),
-        .wr_data(smp_we ? smp_word : res_word),
+        .wr_en(adv && res_ram),
+        .wr_addr(res_addr),
+        .wr_data(res_word),
         .rd_en(adv),
         .rd_addr(rd_addr),
         .rd_data(rd_data)
     );
 
-    // the block RAM's output register (in the fabric: Yosys does not use DP16KD's)
+    // the block RAMs' output register (in the fabric: Yosys does not use DP16KD's); a
+    // sample scaled to the internal word
     always @(posedge FSL_Clk) begin
         if (adv) begin
-            rd_word_q <= rd_data;
+            win_q     <= rd_win;
+            rd_word_q <= win_q ? {{5{buf_data[D-1]}}, buf_data, {F{1'b0}}} : rd_data;
         end
     end
 

@@ -3,9 +3,12 @@
 // m = -8 .. 2 L_j - 1, folded half-sample symmetrically (pywt mode 'symmetric'), into
 // the feed's queue; synthesis of level j, cA_j[i] and cD_j[i] alternately (cD marked
 // for thresholding); the coefficient dump, the regions cA_J, cD_J, ..., cD_1, to the
-// output FIFO; and, between passes, the serial median's reads of cD_j[idx].
+// output FIFO; and, between passes, the serial median's reads of cD_j[idx]. The
+// analysis of level 1 reads the window from the input buffer (rd_win) while the frame
+// is still arriving: a read of sample i waits until smp_cnt > i (or smp_all).
 //
-// Interface: pass starts with their level (start_lvl; the dump uses levels); q_room:
+// Interface: pass starts with their level (start_lvl; the dump uses levels); the
+// samples in the input buffer (smp_cnt, smp_all); q_room:
 // the feed's queue can take the word read now; the RAM address (the RAM reads at every
 // enabled edge; a word leaves its output register two enabled edges after its
 // address); q_inflight: a word for the queue is between the two; w_*: what the RAM's
@@ -42,6 +45,10 @@ module dwt_reader #(
     input  wire [2:0]      lvl,         // level of the median
     input  wire [2:0]      levels,      // levels of the frame (the dump)
 
+    // the window in the input buffer: samples written so far, or all there will be
+    input  wire [C_RA-1:0] smp_cnt,
+    input  wire            smp_all,
+
     // flow
     input  wire            q_room,
     input  wire            med_rd_req,
@@ -49,6 +56,7 @@ module dwt_reader #(
 
     // RAM read port and what its output register holds
     output reg  [C_RA-1:0] rd_addr,
+    output wire            rd_win,      // the read is of the window (the input buffer)
     output wire            q_inflight,  // a word for the queue is in the RAM
     output wire            w_queue,     // a word for the feed's queue ...
     output wire            w_thr,       // ... to be thresholded (cD of a synthesis)
@@ -129,6 +137,7 @@ module dwt_reader #(
 
     // ---------------------------------------------------------------- registers
     reg  [1:0]      mode_q, mode_d;
+    reg             win_q, win_d;       // the analysis of level 1: reads the window
     reg  [NW-1:0]   left_q, left_d;     // reads still to issue in this region
     reg  [NW-1:0]   m_q, m_d;           // position (signed in the analysis)
     reg             sel_q, sel_d;       // synthesis: the next read is cD
@@ -158,6 +167,7 @@ module dwt_reader #(
 
     always @* begin
         mode_d  = mode_q;
+        win_d   = win_q;
         left_d  = left_q;
         m_d     = m_q;
         sel_d   = sel_q;
@@ -173,7 +183,8 @@ module dwt_reader #(
         kind    = RK_QUEUE;
         case (mode_q)
             R_ANA: begin
-                issue = q_room;
+                // a sample is read only after it was written (at an earlier edge)
+                issue = q_room && (!win_q || smp_all || ra_q < smp_cnt);
             end
             R_SYN: begin
                 issue   = q_room;
@@ -235,6 +246,7 @@ module dwt_reader #(
         if (ana_start) begin
             // level start_lvl from the approximation of level start_lvl - 1
             mode_d = R_ANA;
+            win_d  = (start_lvl == 3'd1);
             left_d = LEFT_ANA[start_lvl*NW +: NW];
             m_d    = -{{(NW-4){1'b0}}, 4'd8};
             ra_d   = AFIRST[start_lvl*C_RA +: C_RA];
@@ -281,15 +293,18 @@ module dwt_reader #(
     always @(posedge clk) begin
         if (rst) begin
             mode_q      <= R_NONE;
+            win_q       <= 1'b0;
             rv_q        <= 1'b0;
             rv2_q       <= 1'b0;
         end else if (adv) begin
             mode_q      <= mode_d;
+            win_q       <= win_d;
             rv_q        <= issue;
             rv2_q       <= rv_q;
         end
     end
 
+    assign rd_win     = win_q && (mode_q == R_ANA);
     assign q_inflight = rv_q && (rk_q == RK_QUEUE || rk_q == RK_QTHR);
     assign w_queue    = rv2_q && (rk2_q == RK_QUEUE || rk2_q == RK_QTHR);
     assign w_thr      = (rk2_q == RK_QTHR);
