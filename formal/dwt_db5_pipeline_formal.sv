@@ -114,22 +114,31 @@ module dwt_db5_pipeline_formal #(
 
     reg         f_init = 1'b0;
     reg         f_rst_past = 1'b0;
-    reg         f_open = 1'b0;
-    reg         f_pend = 1'b0;
-    reg  [10:0] f_cnt = 11'd0;
-    reg  [10:0] f_exp = 11'd0;
-    reg  [10:0] f_push = 11'd0;
-    reg         f_bad = 1'b0;
-    reg  [7:0]  f_tag = 8'd0;
+    // unanswered frames, oldest first (at most two: the one being computed and the next)
+    reg  [1:0]  f_n = 2'd0;
+    reg         f_cl0 = 1'b0, f_cl1 = 1'b0;      // closed: all C_WINDOW samples read
+    reg         f_bad0 = 1'b0, f_bad1 = 1'b0;
+    reg  [7:0]  f_tag0 = 8'd0, f_tag1 = 8'd0;
+    reg  [10:0] f_exp0 = 11'd0, f_exp1 = 11'd0;
+    reg  [10:0] f_cnt = 11'd0;                   // samples of the newest frame
+    reg  [10:0] f_push = 11'd0;                  // data words of the oldest pushed
     reg  [9:0]  f_wait = 10'd0;
     reg         f_done = 1'b0;
     reg         f_trunc_rep = 1'b0;
     reg         f_bad_rep = 1'b0;
     reg         f_held = 1'b0;
+    reg         f_two = 1'b0;
 
     wire rd     = s_read;
     wire f_hdr  = rd && s_control;
-    wire f_smp  = rd && !s_control && f_open;
+    // the newest frame is open (reading samples); a truncated frame stays open in the
+    // model until its status word (the truncated bit says so)
+    wire f_open = (f_n != 2'd0) && !((f_n == 2'd1) ? f_cl0 : f_cl1);
+    // the oldest frame's status word answers it
+    wire f_pop  = push_st && (f_n != 2'd0);
+    // a sample of the open frame (not of a truncated one being answered: a stray word)
+    wire f_smp  = rd && !s_control && f_open && !(f_pop && f_n == 2'd1);
+    wire [1:0] f_n_left = f_n - {1'b0, f_pop};
 
     always @(*) if (!f_init) assume (rst);
     always @(*) if (F_ZERO_DATA != 0) assume (s_control || s_data == 32'd0);
@@ -138,42 +147,54 @@ module dwt_db5_pipeline_formal #(
         f_rst_past <= rst;
         if (rst) begin
             f_init <= 1'b1;
-            f_open <= 1'b0;
-            f_pend <= 1'b0;
+            f_n    <= 2'd0;
             f_cnt  <= 11'd0;
             f_push <= 11'd0;
             f_wait <= 10'd0;
         end else begin
-            if (f_hdr) begin
-                f_open <= 1'b1;
-                f_cnt  <= 11'd0;
-                f_bad  <= h_bad;
-                f_tag  <= s_data[15:8];
-                f_exp  <= h_exp;
+            // the oldest answered, then the newest's samples or a new header
+            if (f_pop) begin
+                f_cl0  <= f_cl1;
+                f_bad0 <= f_bad1;
+                f_tag0 <= f_tag1;
+                f_exp0 <= f_exp1;
                 f_push <= 11'd0;
-            end else if (f_smp) begin
-                f_cnt <= f_cnt + 11'd1;
-                if (f_cnt == N_WIN - 11'd1) begin
-                    f_open <= 1'b0;
-                    f_pend <= 1'b1;
+            end else if (push_dat) begin
+                f_push <= f_push + 11'd1;
+            end
+            if (f_smp && f_cnt == N_WIN - 11'd1) begin
+                if (f_n == 2'd1 || (f_pop && f_n == 2'd2)) f_cl0 <= 1'b1;
+                else f_cl1 <= 1'b1;
+            end
+            if (f_smp) f_cnt <= f_cnt + 11'd1;
+            if (f_hdr) begin
+                f_cnt <= 11'd0;
+                if (f_n_left == 2'd0) begin
+                    f_cl0  <= 1'b0;
+                    f_bad0 <= h_bad;
+                    f_tag0 <= s_data[15:8];
+                    f_exp0 <= h_exp;
+                end else begin
+                    f_cl1  <= 1'b0;
+                    f_bad1 <= h_bad;
+                    f_tag1 <= s_data[15:8];
+                    f_exp1 <= h_exp;
                 end
             end
-            if (push_dat) f_push <= f_push + 11'd1;
-            if (push_st) begin
-                f_open <= 1'b0;
-                f_pend <= 1'b0;
-            end
-            if (push_st || !(f_pend || (f_open && s_exists && s_control))) begin
+            f_n <= f_n_left + {1'b0, f_hdr};
+            // a complete frame (the oldest) is answered within F_BOUND clocks
+            if (f_pop || !(f_n != 2'd0 && f_cl0)) begin
                 f_wait <= 10'd0;
             end else if (!m_full && f_wait != 10'h3FF) begin
                 f_wait <= f_wait + 10'd1;
             end
         end
         if (f_init && !rst) begin
-            if (push_st && f_pend) f_done <= 1'b1;
+            if (push_st && f_cl0) f_done <= 1'b1;
             if (push_st && din[18]) f_trunc_rep <= 1'b1;
-            if (push_st && din[17] && f_pend) f_bad_rep <= 1'b1;
+            if (push_st && din[17] && f_cl0) f_bad_rep <= 1'b1;
             if (m_full && dut.u_out.exists) f_held <= 1'b1;
+            if (f_hdr && f_n_left == 2'd1) f_two <= 1'b1;
         end
     end
 
@@ -181,50 +202,64 @@ module dwt_db5_pipeline_formal #(
     always @(*) if (f_init) begin
         if (s_read) assert (s_exists);
         if (m_write) assert (!m_full);
-        if (f_hdr) assert (!f_open && !f_pend);
-        if (f_pend) assert (!s_read);
-        if (push_dat) assert (f_pend && !f_bad);
+        if (f_hdr) assert (!(f_open && !f_pop) && f_n_left <= 2'd1);
+        if (push_dat) assert (f_n != 2'd0 && !f_bad0);
         if (push_st) begin
-            assert (f_open || f_pend);
-            assert (din[15:8] == f_tag && din[17] == f_bad);
+            assert (f_n != 2'd0);
+            assert (din[15:8] == f_tag0 && din[17] == f_bad0);
             assert (din[31:19] == 13'd0 && din[7:0] == 8'd0);
-            assert (din[18] == f_open);
-            if (f_open) assert (s_exists && s_control && !s_read);
+            assert (din[18] == !f_cl0);
         end
-        assert (!(f_open && f_pend));
         if (f_open) assert (f_cnt < N_WIN);
         if (f_rst_past) begin
             assert (s_read == s_exists);
             assert (!m_write && !push);
         end
         if (F_LIVE != 0) begin
-            if (push_dat) assert (f_push < f_exp);
-            if (push_st && f_pend) assert (f_push == f_exp);
+            if (push_dat) assert (f_cl0 && f_push < f_exp0);
+            if (push_st && f_cl0) assert (f_push == f_exp0);
             assert (f_wait <= F_BOUND[9:0]);
         end
     end
 
     // ------------------------------------------------------------------ invariants
-    // the frame state machine's state is the model's; between frames the passes are idle
-    localparam [3:0] S_IDLE = 4'd0, S_RECV = 4'd1, S_DISCARD = 4'd2, S_DUMP = 4'd9,
-                     S_STATUS = 4'd10;
-    wire [3:0] fsm = dut.u_frame.state_q;
-    wire       between = (fsm == S_IDLE || fsm == S_RECV || fsm == S_DISCARD);
+    // the receiver holds the newest frame, the compute machine the oldest (the same
+    // frame during its level-1 analysis); between frames the passes are idle
+    localparam [1:0] R_IDLE = 2'd0, R_RECV = 2'd1, R_DISCARD = 2'd2, R_HELD = 2'd3;
+    localparam [3:0] S_IDLE = 4'd0, S_ANA = 4'd3, S_DUMP = 4'd9, S_STATUS = 4'd10;
+    wire [1:0] rx   = dut.u_frame.rx_q;
+    wire [3:0] fsm  = dut.u_frame.state_q;
+    wire       a1   = (fsm == S_ANA) && (dut.u_frame.lvl_q == 3'd1);
+    wire       own  = (fsm != S_IDLE) && !a1;        // the compute machine's own frame
+    wire       rx_on = (rx != R_IDLE);
+    wire       between = (fsm == S_IDLE || fsm == S_STATUS);
+    // the receiver's frame in the model
+    wire       m_cl  = own ? f_cl1 : f_cl0;
+    wire       m_bad = own ? f_bad1 : f_bad0;
+    wire [7:0] m_tag = own ? f_tag1 : f_tag0;
     always @(*) if (f_init) begin
-        assert (fsm <= 4'd10 && fsm != 4'd4);
-        assert ((fsm == S_RECV || fsm == S_DISCARD) == f_open);
-        assert (!between == f_pend);
-        if (f_open) begin
-            assert (dut.u_frame.cnt_q == f_cnt);
-            assert ((fsm == S_DISCARD) == f_bad);
+        assert (fsm <= 4'd10 && fsm != 4'd1 && fsm != 4'd2 && fsm != 4'd4);
+        assert (f_n == {1'b0, rx_on} + {1'b0, own});
+        if (rx_on) begin
+            assert (dut.u_frame.rx_bad_q == m_bad && dut.u_frame.rx_tag_q == m_tag);
+            assert ((rx == R_HELD && !dut.u_frame.rx_trunc_q) == m_cl);
+            assert ((rx == R_DISCARD) == (m_bad && !m_cl && rx != R_HELD));
+            if (!m_cl) assert (dut.u_frame.cnt_q == f_cnt);
+            if (rx == R_HELD && !dut.u_frame.rx_trunc_q) assert (dut.u_frame.cnt_q == N_WIN);
         end
-        if (f_open || f_pend) begin
-            assert (dut.u_frame.bad_q == f_bad && dut.u_frame.tag_q == f_tag);
+        if (a1) begin
+            assert (rx_on && !dut.u_frame.rx_bad_q);
+            assert (dut.u_frame.tag_q == f_tag0 && !dut.u_frame.bad_q);
         end
-        if (between || fsm == S_STATUS) begin
+        if (own) begin
+            assert (dut.u_frame.tag_q == f_tag0 && dut.u_frame.bad_q == f_bad0);
+            if (fsm == S_STATUS) assert (dut.u_frame.trunc_q == !f_cl0);
+            else assert (f_cl0 && !f_bad0);
+        end
+        if (between) begin
             assert (dut.rd_idle && dut.feed_idle && !dut.mac_busy);
         end
-        if (!between && fsm != S_STATUS) assert (!dut.u_frame.bad_q);
+        if (!between) assert (!dut.u_frame.bad_q);
         if (fsm == S_DUMP) assert (dut.feed_idle && !dut.mac_busy);
     end
 
@@ -234,6 +269,7 @@ module dwt_db5_pipeline_formal #(
             cover (f_done);
             cover (f_trunc_rep && f_done);
             cover (f_held && f_done);
+            cover (f_two && f_done);
         end else begin
             cover (f_trunc_rep);
             cover (f_bad_rep);

@@ -146,9 +146,9 @@ MUTANTS = [
     Mutant(
         "dwt_db5_pipeline:frame_prove",
         "hdl/dwt/dwt_frame.v",
-        "trunc    = 1'b1;",
-        "trunc    = 1'b0;",
-        "truncated frame not reported (no status word, the next header read)",
+        "rx_trunc_d = 1'b1;",
+        "rx_trunc_d = 1'b0;",
+        "truncated frame answered as a complete one (no bit 18 in its status word)",
     ),
     Mutant(
         "axis_fsl_bridge:f0_prove",

@@ -567,16 +567,88 @@ async def threshold_ties(dut) -> None:
 
 
 @cocotb.test()
+async def overlap(dut) -> None:
+    """The next frame is received while the previous one's later passes run: a
+    truncated frame, a bad header and a good frame sent right behind a 5-level frame
+    come out in order, each exact (the truncated one's header is read before the first
+    frame's status word is written: the overlap happened); then a reset while the next
+    frame is coming in and the previous one computes: nothing stale comes out, a fresh
+    frame is exact."""
+    tb = TB(dut)
+    await tb.reset()
+    reads: list[tuple[float, int]] = []
+    writes: list[tuple[float, int]] = []
+
+    async def monitor() -> None:
+        while True:
+            await RisingEdge(dut.clk)
+            await ReadOnly()
+            now = get_sim_time(unit="ns")
+            if int(dut.k_s_read.value) and int(dut.dut.FSL_S_Control.value):
+                reads.append((now, int(dut.dut.FSL_S_Data.value)))
+            if int(dut.k_m_write.value) and int(dut.dut.FSL_M_Control.value):
+                writes.append((now, int(dut.dut.FSL_M_Data.value)))
+
+    mon = cocotb.start_soon(monitor())
+    first = Frame(tb.header(tb.max_levels, "soft", 0xC1), tb.window("signal"))
+    cut = tb.prng.randrange(9, tb.n - 1)
+    trunc_hdr = tb.header(1, "hard", 0xC2)
+    bad = Frame(0xC300 | 0x08 | 1, tb.window("uniform"))
+    last = Frame(tb.header(min(2, tb.max_levels), "none", 0xC4), tb.window("signal"))
+    sb = Scoreboard("overlap", tb.log, fmt=fmt_word)
+    sb.expect_many(tb.expected(first))
+    sb.expect((0xC200 | wv.STATUS_TRUNCATED, 1))
+    sb.expect_many(tb.expected(bad))
+    sb.expect_many(tb.expected(last))
+    tb.sink.add_callback(sb.check)
+    part = [(int(v) & 0xFFFFFFFF, 0) for v in tb.window("uniform")[:cut]]
+    words = first.words() + [(trunc_hdr, 1)] + part + bad.words() + last.words()
+    await tb.within(tb.source.send(words), 4 * tb.frame_cycles)
+    await tb.within(sb.wait_done(), 4 * tb.frame_cycles)
+    await ClockCycles(dut.clk, 20)
+    tb.sink._callbacks.remove(sb.check)
+    sb.assert_done()
+    t_trunc = next(t for t, d in reads if d == trunc_hdr)
+    t_first = next(t for t, d in writes if (d >> 8) & 0xFF == 0xC1)
+    assert t_trunc < t_first, "the next header was not taken during the previous frame"
+    tb.log.info("truncated after %d samples behind a %d-level frame: ok", cut, tb.max_levels)
+
+    # reset while the next frame arrives and the previous one is computed
+    tb.sink.drain()
+    frames = [
+        Frame(tb.header(tb.max_levels, "soft", 0xD1), tb.window("signal")),
+        Frame(tb.header(1, "coefficients", 0xD2), tb.window("uniform")),
+    ]
+    tb.source.send_nowait([w for f in frames for w in f.words()])
+    for _ in range(2 * tb.frame_cycles):
+        await RisingEdge(dut.clk)
+        if (
+            int(dut.dut.u_frame.rx_q.value) == 1
+            and int(dut.dut.u_frame.state_q.value) != 0
+            and int(dut.dut.u_frame.cnt_q.value) > tb.n // 2
+        ):
+            break
+    else:
+        raise AssertionError("the second frame never arrived during the first's compute")
+    await tb.reset()
+    await ClockCycles(dut.clk, 30)
+    assert not tb.sink.drain(), "words came out after a reset during the overlap"
+    await tb.run_frames([Frame(tb.header(tb.max_levels, "hard", 0xD3), tb.window("signal"))])
+    mon.cancel()
+
+
+@cocotb.test()
 async def latency(dut) -> None:
     """Cycles from the header accepted by the kernel to the status word written (the
     whole frame), and from the last sample accepted to the first output word written
     (the compute time once the window is complete), no stalls (the source queues the
     whole frame, the sink always reads), soft 3 and 5 levels (also hard, none,
     coefficients at 5). The fastest configuration must need <= 1,000 cycles for 75
-    samples, 5 levels, soft."""
+    samples, 5 levels, soft. The frame period: four frames of the same header back to
+    back, status word to status word (the same for each pair, exactly)."""
     tb = TB(dut)
     await tb.reset()
-    events: dict[str, list[float]] = {"r": [], "w": []}
+    events: dict[str, list[float]] = {"r": [], "w": [], "st": []}
 
     async def monitor() -> None:
         while True:
@@ -587,6 +659,8 @@ async def latency(dut) -> None:
                 events["r"].append(now)
             if int(dut.k_m_write.value):
                 events["w"].append(now)
+                if int(dut.dut.FSL_M_Control.value):
+                    events["st"].append(now)
 
     cocotb.start_soon(monitor())
     from ncu.studies import figures
@@ -595,8 +669,8 @@ async def latency(dut) -> None:
     results = {}
     for mode, levels in cases:
         levels = min(levels, tb.max_levels)
-        events["r"].clear()
-        events["w"].clear()
+        for v in events.values():
+            v.clear()
         frame = Frame(tb.header(levels, mode, 0x33), tb.window("signal"))
         await tb.run_frames([frame])
         assert len(events["r"]) == tb.n + 1 and len(events["w"]) == len(tb.expected(frame))
@@ -604,16 +678,28 @@ async def latency(dut) -> None:
         assert np.all(in_gaps == 1), "the kernel did not take one input word per cycle"
         cycles = int(round((events["w"][-1] - events["r"][0]) / PERIOD_NS)) + 1
         compute = int(round((events["w"][0] - events["r"][-1]) / PERIOD_NS))
-        results[(mode, levels)] = cycles
-        ref = THESIS_CYCLES.get(levels)
+        # back to back: the next frame is in the input buffer when a frame's status
+        # word is pushed, so its level-1 analysis starts at once and does not wait for
+        # samples 0..7 (the 7 cycles it waits after the header in a lone frame), and the
+        # header's own cycle is hidden too
+        for v in events.values():
+            v.clear()
+        batch = [Frame(tb.header(levels, mode, 0x34), tb.window("signal")) for _ in range(4)]
+        await tb.run_frames(batch)
+        gaps = np.diff(events["st"]) / PERIOD_NS
+        assert len(gaps) == 3 and np.all(gaps[1:] == gaps[1]), f"frame periods {gaps}"
+        period = int(round(gaps[1]))
         tb.log.info(
-            "N=%d %s J=%d: %d cycles header->status, %d last sample->first word",
+            "N=%d %s J=%d: %d cycles header->status, %d last sample->first word, period %d",
             tb.n,
             mode,
             levels,
             cycles,
             compute,
+            period,
         )
+        results[(mode, levels)] = cycles
+        ref = THESIS_CYCLES.get(levels)
         style = "parallel" if tb.median_style else "serial"
         figures.record(
             f"dwt_n{tb.n}_d{tb.d}_m{tb.macs}_{style}_{mode}_j{levels}",
@@ -627,6 +713,7 @@ async def latency(dut) -> None:
                 "levels": levels,
                 "cycles": cycles,
                 "cycles_after_input": compute,
+                "frame_period": period,
                 "speedup_vs_thesis_bram": round(ref[2] / cycles, 1)
                 if ref and mode == "soft"
                 else None,
@@ -658,6 +745,7 @@ FULL = [
     "bad_headers",
     "truncated_frame",
     "reset_midframe",
+    "overlap",
     "saturation",
     "threshold_ties",
 ]

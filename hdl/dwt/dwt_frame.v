@@ -140,6 +140,7 @@ module dwt_frame #(
     reg  [C_IW-1:0] cnt_q, cnt_d;
     reg             read_word;
     reg             rx_free;            // the compute machine frees the held frame
+    reg             rx_hold_q;          // the receiver held a frame in the last cycle
 
     always @* begin
         rx_d        = rx_q;
@@ -204,7 +205,9 @@ module dwt_frame #(
             rx_trunc_q  <= 1'b0;
             rx_sat_q    <= 1'b0;
             cnt_q       <= {C_IW{1'b0}};
+            rx_hold_q   <= 1'b0;
         end else if (adv) begin
+            rx_hold_q   <= (rx_q != R_IDLE);
             rx_q        <= rx_d;
             rx_levels_q <= rx_levels_d;
             rx_mode_q   <= rx_mode_d;
@@ -227,7 +230,12 @@ module dwt_frame #(
     reg             sat_q, sat_d;
 
     wire thresholds = (mode_q == MODE_SOFT) || (mode_q == MODE_HARD);
-    wire rx_good    = (rx_q == R_RECV) || (rx_q == R_HELD && !rx_bad_q && !rx_trunc_q);
+    // a good frame is taken one cycle after its header at the earliest, so that the
+    // frame's mode and levels (copied in S_STATUS and S_IDLE, one cycle before) are in
+    // place when its first pass starts; a lone frame's level-1 analysis waits for
+    // samples 0..7 anyway
+    wire rx_good    = rx_hold_q &&
+                      ((rx_q == R_RECV) || (rx_q == R_HELD && !rx_bad_q && !rx_trunc_q));
     wire rx_fail    = (rx_q == R_HELD) && (rx_bad_q || rx_trunc_q);
     // the level-1 analysis has drained: the input buffer is free
     wire a1_done    = (state_q == S_ANA) && pass_done && (lvl_q == 3'd1);
@@ -247,6 +255,12 @@ module dwt_frame #(
         med_start  = 1'b0;
         thr_issue  = 1'b0;
         rx_free    = 1'b0;
+        // the frame's mode and levels follow the receiver's header between frames (in
+        // place before the frame's first pass starts, see rx_good)
+        if (state_q == S_IDLE || state_q == S_STATUS) begin
+            levels_d = rx_levels_q;
+            mode_d   = rx_mode_q;
+        end
         case (state_q)
             S_IDLE: begin
                 tag_d   = rx_tag_q;
@@ -254,9 +268,7 @@ module dwt_frame #(
                 trunc_d = rx_trunc_q;
                 sat_d   = rx_sat_q;
                 if (rx_good) begin
-                    // the samples are still arriving: the reader waits for each
-                    levels_d  = rx_levels_q;
-                    mode_d    = rx_mode_q;
+                    // the samples may still be arriving: the reader waits for each
                     lvl_d     = 3'd1;
                     ana_start = 1'b1;
                     state_d   = S_ANA;
