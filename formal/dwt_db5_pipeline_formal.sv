@@ -245,6 +245,15 @@ module dwt_db5_pipeline_formal #(
             assert ((rx == R_HELD && !dut.u_frame.rx_trunc_q) == m_cl);
             assert ((rx == R_DISCARD) == (m_bad && !m_cl && rx != R_HELD));
             if (!m_cl) assert (dut.u_frame.cnt_q == f_cnt);
+            if (rx != R_HELD) assert (!dut.u_frame.rx_trunc_q);
+            if (!m_bad) begin
+                assert (dut.u_frame.rx_levels_q != 3'd0);
+                assert (dut.u_frame.rx_levels_q <= C_MAX_LEVELS[2:0]);
+            end
+            // the frame's fields are copied the cycle before it is taken
+            if (fsm == S_IDLE && dut.u_frame.rx_hold_q) begin
+                assert (dut.u_frame.levels_q == dut.u_frame.rx_levels_q);
+            end
             if (rx == R_HELD && !dut.u_frame.rx_trunc_q) assert (dut.u_frame.cnt_q == N_WIN);
         end
         if (a1) begin
@@ -259,7 +268,12 @@ module dwt_db5_pipeline_formal #(
         if (between) begin
             assert (dut.rd_idle && dut.feed_idle && !dut.mac_busy);
         end
-        if (!between) assert (!dut.u_frame.bad_q);
+        if (!between) assert (!dut.u_frame.bad_q && !dut.u_frame.trunc_q);
+        // the analyses count levels 1 .. J (no wrap back to level 1)
+        if (fsm == S_ANA || fsm == 4'd5 || fsm == 4'd6 || fsm == 4'd7) begin
+            assert (dut.u_frame.lvl_q != 3'd0 && dut.u_frame.lvl_q <= dut.u_frame.levels_q);
+            assert (dut.u_frame.levels_q <= C_MAX_LEVELS[2:0]);
+        end
         if (fsm == S_DUMP) assert (dut.feed_idle && !dut.mac_busy);
     end
 

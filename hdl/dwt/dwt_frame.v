@@ -237,8 +237,11 @@ module dwt_frame #(
     wire rx_good    = rx_hold_q &&
                       ((rx_q == R_RECV) || (rx_q == R_HELD && !rx_bad_q && !rx_trunc_q));
     wire rx_fail    = (rx_q == R_HELD) && (rx_bad_q || rx_trunc_q);
+    // an analysis pass has drained; the level-1 one also needs its frame closed (it
+    // is: its last reads are of the last sample, but this does not rely on it)
+    wire pass_ok    = pass_done && !((lvl_q == 3'd1) && (rx_q != R_HELD));
     // the level-1 analysis has drained: the input buffer is free
-    wire a1_done    = (state_q == S_ANA) && pass_done && (lvl_q == 3'd1);
+    wire a1_done    = (state_q == S_ANA) && pass_ok && (lvl_q == 3'd1);
 
     always @* begin
         state_d    = state_q;
@@ -285,7 +288,7 @@ module dwt_frame #(
                 end
                 if (a1_done && rx_trunc_q) begin
                     state_d = S_STATUS;
-                end else if (pass_done) begin
+                end else if (pass_ok) begin
                     if (thresholds) begin
                         med_start = 1'b1;
                         state_d   = S_MEDW;
