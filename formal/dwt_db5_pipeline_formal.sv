@@ -9,28 +9,30 @@
 // checked where they enter the output FIFO (push = its wr_en, din = {control, data}):
 // fifo_fwft's own proof (formal/fifo_fwft.sby: no loss, no duplication, order and
 // integrity) carries them unchanged to FSL_M_*. The wrapper models, from the input
-// ports only, what §4.2 says:
-//   f_open, f_cnt: a frame is being read (its header in f_hdr), f_cnt samples are in;
-//   f_pend: C_WINDOW samples are in, the frame is being computed and sent;
-//   f_exp: data words its output frame has (0 for a bad header; C_WINDOW in modes 0 to
-//     2; the wavedec lengths in mode 3), f_push: data words pushed so far.
+// ports only, what §4.2 says (issue 13: the next frame is read while the previous one
+// is answered):
+//   f_n: unanswered frames, oldest first (f_*0, f_*1: tag, bad, f_exp data words its
+//     output frame has, closed = all C_WINDOW samples read); the newest is open while
+//     it is not closed (f_cnt samples in); a truncated frame stays open until its
+//     status word, which answers the oldest; f_push: data words pushed for the oldest.
 // Properties (F_LIVE = 0, k-induction):
-//   - FSL_S_Read only while FSL_S_Exists; a header read only between frames; no read
-//     while a complete frame is being answered; FSL_M_Write never while FSL_M_Full;
-//   - data words pushed only for a complete frame with a good header;
-//   - one status word per frame: pushed once for a complete frame (truncated bit 0), or
-//     at once when a control word arrives in mid frame (bit 18, the control word then
-//     read as the next header); tag = the header's, bit 17 = bad header, bits 31:19,
-//     7:0 = 0; none otherwise;
+//   - FSL_S_Read only while FSL_S_Exists; a header read only when no frame is open
+//     and at most one is unanswered; FSL_M_Write never while FSL_M_Full;
+//   - data words pushed only for the oldest unanswered frame, with a good header;
+//   - one status word per frame, in order: tag = the oldest's, bit 17 = bad header,
+//     bit 18 = the frame was not complete (a control word came before its C_WINDOW-th
+//     sample), bits 31:19, 7:0 = 0; none without an unanswered frame;
 //   - reset in any state: the next clock the core is idle (reads a waiting word, pushes
 //     and writes nothing).
-// With F_LIVE = 1 (a bounded check): also the output length (f_push < f_exp at every
-// data push, f_push = f_exp at the status word) and a complete frame answered within
-// F_BOUND clocks with FSL_M_Full = 0. These depend on the read, feed and MAC pipelines,
-// which this proof deliberately does not constrain, so they are checked to a bound.
+// With F_LIVE = 1 (a bounded check): also the output length (data only for a complete
+// frame, f_push < f_exp at every data push, f_push = f_exp at its status word) and the
+// oldest complete frame answered within F_BOUND clocks with FSL_M_Full = 0. These
+// depend on the read, feed and MAC pipelines, which this proof deliberately does not
+// constrain, so they are checked to a bound.
 // Covers (F_DEEP = 1): an output frame completed, a truncated frame reported, the output
-// link full with a word waiting; (F_DEEP = 0) a truncated frame's status word, a bad
-// header's frame consumed and answered, the output link full with a word waiting.
+// link full with a word waiting, a header read while another frame is unanswered;
+// (F_DEEP = 0) a truncated frame's status word, a bad header's frame consumed and
+// answered, the output link full with a word waiting.
 
 `default_nettype none
 

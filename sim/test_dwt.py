@@ -250,8 +250,12 @@ async def bit_exact(dut, mode: str) -> None:
     tb = TB(dut)
     await tb.reset()
     frames = []
+    kinds = ("uniform", "signal", "small")
     for levels in range(1, tb.max_levels + 1):
-        for kind in ("uniform", "signal", "small"):
+        # the 1- and 2-MAC configurations (10 and 5 times slower per frame) take one
+        # window kind per level, rotating with the level and the mode
+        mine = kinds if tb.macs > 2 else [kinds[(levels + MODE_NAMES.index(mode)) % 3]]
+        for kind in mine:
             tag = len(frames) + 1
             frames.append(Frame(tb.header(levels, mode, tag), tb.window(kind)))
     stats: dict = {}
@@ -266,7 +270,8 @@ async def against_float64(dut) -> None:
     3, 3 and C_MAX_LEVELS levels, within the derived bound of float64."""
     tb = TB(dut)
     await tb.reset()
-    levels_set = sorted({min(3, tb.max_levels), tb.max_levels})
+    # the 1- and 2-MAC configurations: C_MAX_LEVELS only
+    levels_set = sorted({min(3, tb.max_levels), tb.max_levels} if tb.macs > 2 else {tb.max_levels})
     frames = [
         Frame(tb.header(levels, mode, 0x40 + i), tb.window(kind))
         for i, (mode, levels, kind) in enumerate(
@@ -280,7 +285,7 @@ async def against_float64(dut) -> None:
     for frame, words in zip(frames, await tb.run_frames(frames), strict=True):
         tb.check_float(frame, words, stats)
     tb.log_float_stats(stats)
-    assert len(stats.get("none_sq", [])) >= 6
+    assert len(stats.get("none_sq", [])) >= 3 * len(levels_set)
 
 
 @cocotb.test()
@@ -393,6 +398,8 @@ async def flow_control(dut, flow: tuple[str, str]) -> None:
         Frame(tb.header(min(2, tb.max_levels), "hard", 3), tb.window("signal")),
         Frame(tb.header(tb.max_levels, "none", 4), tb.window("uniform")),
     ]
+    if tb.macs <= 2:
+        frames = frames[:2]  # the slow configurations: the longest and shortest frames
     await tb.run_frames(frames, slow=6)
     watcher.cancel()
     if backpressure != "none":
@@ -678,17 +685,22 @@ async def latency(dut) -> None:
         assert np.all(in_gaps == 1), "the kernel did not take one input word per cycle"
         cycles = int(round((events["w"][-1] - events["r"][0]) / PERIOD_NS)) + 1
         compute = int(round((events["w"][0] - events["r"][-1]) / PERIOD_NS))
-        # back to back: the next frame is in the input buffer when a frame's status
-        # word is pushed, so its level-1 analysis starts at once and does not wait for
-        # samples 0..7 (the 7 cycles it waits after the header in a lone frame), and the
-        # header's own cycle is hidden too
+        # back to back: a frame is received while the previous one's later passes run
+        # (they take longer than the 76 input words here), so its level-1 analysis
+        # starts with all samples in: its first read comes 2 cycles after the previous
+        # status push (S_STATUS, S_IDLE). A lone frame's first read comes 9 cycles after
+        # its header (the header taken, then samples 0..7 written); from that read to the
+        # status push both take the same X cycles, and the push reaches the FSL 2 cycles
+        # later: cycles = 9 + X + 2 + 1 (counted inclusively), period = 2 + X
         for v in events.values():
             v.clear()
         batch = [Frame(tb.header(levels, mode, 0x34), tb.window("signal")) for _ in range(4)]
         await tb.run_frames(batch)
         gaps = np.diff(events["st"]) / PERIOD_NS
-        assert len(gaps) == 3 and np.all(gaps[1:] == gaps[1]), f"frame periods {gaps}"
-        period = int(round(gaps[1]))
+        assert len(gaps) == 3 and np.all(gaps == gaps[0]), f"frame periods {gaps}"
+        period = int(round(gaps[0]))
+        if tb.n == 75:
+            assert period == cycles - 10, f"period {period}, expected {cycles - 10}"
         tb.log.info(
             "N=%d %s J=%d: %d cycles header->status, %d last sample->first word, period %d",
             tb.n,
@@ -752,21 +764,25 @@ FULL = [
 # Each MAC count and each median style with both sample widths, pairwise: (D, MACs)
 # 16/10, 24/1, 16/2, 24/5; (D, median) all four; C_COEF_FRAC default (6 = no rounding at
 # D = 16; 3 at D = 24) and 2 at D = 16.
+# What the slow configurations leave out (issue 13, make sim's time): the 1- and 2-MAC
+# ones run bit_exact with one window kind per level, against_float64 at C_MAX_LEVELS
+# only and flow_control with two frames (see the tests); real_drive runs at D = 16 (10
+# MACs) and D = 24 (5 MACs), not on the 1-MAC one; reset_midframe on 10 and 2 MACs.
 CONFIGS = [
     pytest.param(_cfg(75, 16, 10, 1), FULL, id="n75-d16-m10-par"),
     pytest.param(
         _cfg(75, 24, 1, 0),
-        ["bit_exact", "real_drive", "flow_control", "bad_headers", "saturation", "threshold_ties"],
+        ["bit_exact", "flow_control", "bad_headers", "saturation", "threshold_ties"],
         id="n75-d24-m1-ser",
     ),
     pytest.param(
         _cfg(75, 16, 2, 0, C_COEF_FRAC=2),
-        ["bit_exact", "against_float64", "truncated_frame", "reset_midframe"],
+        ["bit_exact", "against_float64", "truncated_frame", "reset_midframe", "overlap"],
         id="n75-d16-m2-ser-c2",
     ),
     pytest.param(
         _cfg(75, 24, 5, 1),
-        ["bit_exact", "against_float64", "flow_control", "reset_midframe", "real_drive"],
+        ["bit_exact", "against_float64", "flow_control", "real_drive"],
         id="n75-d24-m5-par",
     ),
     pytest.param(_cfg(10, 16, 10, 1), ["matlab", "bit_exact", "bad_headers"], id="n10-d16-m10-par"),

@@ -291,9 +291,11 @@ def sections(markdown: bool = True) -> list[str]:
         table(BUDGET_COLUMNS, budget_rows(work, clock_list), markdown=markdown),
         "Throughput, back to back as the cores are now (frames per second at 50 MHz, from "
         f"the processor's frame time above): matinv6x6 {mi_fps:,.0f}, dwt_db5_pipeline "
-        f"{dw_fps:,.0f}. Not done: accepting "
-        "the next frame while one computes, and overlapping the DWT's reception with its "
-        "level-1 analysis.",
+        f"{dw_fps:,.0f}. Not done: matinv6x6 accepting the next frame while one computes. "
+        "dwt_db5_pipeline overlaps a frame's reception with its level-1 analysis and "
+        "receives the next frame while the later passes run; its back-to-back frame "
+        "period is in the latency table (`make latency`); the navigator here sends a "
+        "window only once it has read the previous one's answer.",
         f"![epoch budget]({png.name})",
     ]
     return text

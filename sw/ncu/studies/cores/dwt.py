@@ -32,7 +32,7 @@ AREA = [
 
 LATENCY = {
     "title": "db5 de-noiser (dwt_db5_pipeline), one frame, no stalls, header read to status "
-    "written",
+    "written; frame period: back to back, status word to status word",
     "match": {"core": "dwt_db5_pipeline"},
     "columns": [
         ("N", "C_WINDOW"),
@@ -43,6 +43,7 @@ LATENCY = {
         ("mode", "mode"),
         ("cycles", "cycles"),
         ("last sample -> first output", "cycles_after_input"),
+        ("frame period", "frame_period"),
         ("speed-up vs thesis BRAM", "speedup_vs_thesis_bram"),
     ],
     "reference": "MicroBlaze C (thesis), 75 samples: 3 levels 922,296 / 199,075 / 147,829 "
@@ -51,10 +52,13 @@ LATENCY = {
     "150 (75 words in, 75 out)",
 }
 
-#: `ncu timing`: the cycles beside Fmax are one 5-level soft-threshold frame
+#: `ncu timing`: the cycles beside Fmax are one 5-level soft-threshold frame; the
+#: throughput is one frame per "frame_period" cycles (frames sent back to back: the next
+#: frame is received while the previous one's later passes run)
 TIMING = {
     "title": "db5 de-noiser (dwt_db5_pipeline)",
     "cycles": "cycles",
+    "period": "frame_period",
     "where": {"levels": 5, "mode": "soft"},
     "fields": lambda p: {
         "C_WINDOW": p["C_WINDOW"],
