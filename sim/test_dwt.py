@@ -24,8 +24,12 @@ exact, control bits included). On top of that:
   headers, truncated frames, reset in mid-frame (input, compute and output phases),
   input and output saturation, coefficients exactly at the threshold (hard keeps only
   |y| > T).
+- the overlap of frames (`overlap`, issue 13): a truncated frame, a bad header and a good
+  frame right behind a 5-level one (the next header read before the previous status
+  word is written), a reset while the next frame arrives and the previous one computes.
 - cycles (`latency`, make latency): header accepted to status written, unstalled; the
-  fastest configuration must take at most 1,000 cycles for 75 samples, 5 levels, soft.
+  fastest configuration must take at most 1,000 cycles for 75 samples, 5 levels, soft;
+  the frame period back to back, asserted against the overlap it should give (exact).
 
 Run time: 86 CPU-seconds under Icarus for all 12 pytest functions, builds included
 (measured with JOBS=0); they also pass under Verilator.
