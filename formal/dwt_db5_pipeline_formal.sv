@@ -270,6 +270,10 @@ module dwt_db5_pipeline_formal #(
         if (between) begin
             assert (dut.rd_idle && dut.feed_idle && !dut.mac_busy);
         end
+        // the registered pass end: the pipeline is still idle (nothing started since)
+        if ((fsm == S_ANA || fsm == 4'd8) && dut.u_frame.pass_q && !dut.u_frame.start_q) begin
+            assert (dut.rd_idle && dut.feed_idle && !dut.mac_busy);
+        end
         if (!between) assert (!dut.u_frame.bad_q && !dut.u_frame.trunc_q);
         // the analyses count levels 1 .. J (no wrap back to level 1)
         if (fsm == S_ANA || fsm == 4'd5 || fsm == 4'd6 || fsm == 4'd7) begin

@@ -237,11 +237,16 @@ module dwt_frame #(
     wire rx_good    = rx_hold_q &&
                       ((rx_q == R_RECV) || (rx_q == R_HELD && !rx_bad_q && !rx_trunc_q));
     wire rx_fail    = (rx_q == R_HELD) && (rx_bad_q || rx_trunc_q);
-    // an analysis pass has drained; the level-1 one also needs its frame closed (it
-    // is: its last reads are of the last sample, but this does not rely on it)
-    wire pass_ok    = pass_done && !((lvl_q == 3'd1) && (rx_q != R_HELD));
+    // a pass has drained: pass_done registered (off the path from the MAC array's
+    // busy flag to the next pass' set-up; one cycle per pass), not in the cycle after a
+    // start (the register still holds the idle of the start cycle); the level-1
+    // analysis also needs its frame closed (it is: its last reads are of the last
+    // sample, but this does not rely on it)
+    reg  pass_q, start_q;
+    wire pass_ok    = pass_q && !start_q;
+    wire ana_ok     = pass_ok && !((lvl_q == 3'd1) && (rx_q != R_HELD));
     // the level-1 analysis has drained: the input buffer is free
-    wire a1_done    = (state_q == S_ANA) && pass_ok && (lvl_q == 3'd1);
+    wire a1_done    = (state_q == S_ANA) && ana_ok && (lvl_q == 3'd1);
 
     always @* begin
         state_d    = state_q;
@@ -288,7 +293,7 @@ module dwt_frame #(
                 end
                 if (a1_done && rx_trunc_q) begin
                     state_d = S_STATUS;
-                end else if (pass_ok) begin
+                end else if (ana_ok) begin
                     if (thresholds) begin
                         med_start = 1'b1;
                         state_d   = S_MEDW;
@@ -328,7 +333,7 @@ module dwt_frame #(
                 end
             end
             S_SYN: begin
-                if (pass_done) begin
+                if (pass_ok) begin
                     if (lvl_q != 3'd1) begin
                         lvl_d     = lvl_q - 1'b1;
                         syn_start = 1'b1;
@@ -378,6 +383,16 @@ module dwt_frame #(
             bad_q    <= bad_d;
             trunc_q  <= trunc_d;
             sat_q    <= sat_d;
+        end
+    end
+
+    always @(posedge clk) begin
+        if (rst) begin
+            pass_q  <= 1'b0;
+            start_q <= 1'b0;
+        end else if (adv) begin
+            pass_q  <= pass_done;
+            start_q <= ana_start || syn_start || dump_start || med_start || thr_issue;
         end
     end
 
