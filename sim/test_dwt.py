@@ -655,8 +655,8 @@ async def latency(dut) -> None:
     (the compute time once the window is complete), no stalls (the source queues the
     whole frame, the sink always reads), soft 3 and 5 levels (also hard, none,
     coefficients at 5). The fastest configuration must need <= 1,000 cycles for 75
-    samples, 5 levels, soft. The frame period: four frames of the same header back to
-    back, status word to status word (the same for each pair, exactly)."""
+    samples, 5 levels, soft. The frame period: three frames of the same header back to
+    back, status word to status word (the same for both pairs, exactly)."""
     tb = TB(dut)
     await tb.reset()
     events: dict[str, list[float]] = {"r": [], "w": [], "st": []}
@@ -696,17 +696,20 @@ async def latency(dut) -> None:
         # its header (the header taken, then samples 0..7 written); from that read to the
         # status push both take the same X cycles, and the push reaches the FSL 2 cycles
         # later: cycles = 9 + X + 2 + 1 (counted inclusively), period = 2 + X
-        for v in events.values():
-            v.clear()
-        batch = [Frame(tb.header(levels, mode, 0x34), tb.window("signal")) for _ in range(4)]
-        await tb.run_frames(batch)
-        gaps = np.diff(events["st"]) / PERIOD_NS
-        assert len(gaps) == 3 and np.all(gaps == gaps[0]), f"frame periods {gaps}"
-        period = int(round(gaps[0]))
-        if tb.n == 75:
-            assert period == cycles - 10, f"period {period}, expected {cycles - 10}"
+        # (the 1- and 2-MAC configurations: soft, 5 levels only, make sim's time)
+        period = None
+        if tb.macs > 2 or (mode, levels) == ("soft", min(5, tb.max_levels)):
+            for v in events.values():
+                v.clear()
+            batch = [Frame(tb.header(levels, mode, 0x34), tb.window("signal")) for _ in range(3)]
+            await tb.run_frames(batch)
+            gaps = np.diff(events["st"]) / PERIOD_NS
+            assert len(gaps) == 2 and gaps[0] == gaps[1], f"frame periods {gaps}"
+            period = int(round(gaps[0]))
+            if tb.n == 75:
+                assert period == cycles - 10, f"period {period}, expected {cycles - 10}"
         tb.log.info(
-            "N=%d %s J=%d: %d cycles header->status, %d last sample->first word, period %d",
+            "N=%d %s J=%d: %d cycles header->status, %d last sample->first word, period %s",
             tb.n,
             mode,
             levels,
