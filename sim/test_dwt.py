@@ -570,10 +570,10 @@ async def threshold_ties(dut) -> None:
                 break
         else:
             raise AssertionError(f"no window with a threshold tie at {levels} levels")
-        frames += [
-            Frame(tb.header(levels, "hard", 0xA0 + levels), x),
-            Frame(tb.header(levels, "soft", 0xB0 + levels), x),
-        ]
+        frames.append(Frame(tb.header(levels, "hard", 0xA0 + levels), x))
+        # soft gives 0 at |y| = T either way: the 1- and 2-MAC configurations skip it
+        if tb.macs > 2:
+            frames.append(Frame(tb.header(levels, "soft", 0xB0 + levels), x))
     await tb.run_frames(frames)
 
 
@@ -696,9 +696,9 @@ async def latency(dut) -> None:
         # its header (the header taken, then samples 0..7 written); from that read to the
         # status push both take the same X cycles, and the push reaches the FSL 2 cycles
         # later: cycles = 9 + X + 2 + 1 (counted inclusively), period = 2 + X
-        # (the 1- and 2-MAC configurations: soft, 5 levels only, make sim's time)
+        # (soft at C_MAX_LEVELS only, the figure `ncu timing` uses: make sim's time)
         period = None
-        if tb.macs > 2 or (mode, levels) == ("soft", min(5, tb.max_levels)):
+        if (mode, levels) == ("soft", min(5, tb.max_levels)):
             for v in events.values():
                 v.clear()
             batch = [Frame(tb.header(levels, mode, 0x34), tb.window("signal")) for _ in range(3)]
@@ -773,8 +773,9 @@ FULL = [
 # D = 16; 3 at D = 24) and 2 at D = 16.
 # What the slow configurations leave out (issue 13, make sim's time): the 1- and 2-MAC
 # ones run bit_exact with one window kind per level, against_float64 at C_MAX_LEVELS
-# only and flow_control with two frames (see the tests); real_drive runs at D = 16 (10
-# MACs) and D = 24 (5 MACs), not on the 1-MAC one; reset_midframe on 10 and 2 MACs.
+# only, flow_control with two frames and threshold_ties with the hard frames only (see
+# the tests); real_drive runs at D = 16 (10 MACs) and D = 24 (5 MACs), not on the 1-MAC
+# one; reset_midframe on 10 and 2 MACs, not on 5.
 CONFIGS = [
     pytest.param(_cfg(75, 16, 10, 1), FULL, id="n75-d16-m10-par"),
     pytest.param(
