@@ -31,8 +31,8 @@ exact, control bits included). On top of that:
   fastest configuration must take at most 1,000 cycles for 75 samples, 5 levels, soft;
   the frame period back to back, asserted against the overlap it should give (exact).
 
-Run time: 86 CPU-seconds under Icarus for all 12 pytest functions, builds included
-(measured with JOBS=0); they also pass under Verilator.
+Run time: `pytest --durations`; the 1- and 2-MAC configurations send fewer frames
+(see CONFIGS). Under Verilator they passed before issue 13 and were not run since.
 """
 
 from __future__ import annotations
