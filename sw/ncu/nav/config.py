@@ -77,7 +77,8 @@ class NavConfig:
     # gyro and accelerometer scale-factor states (a 21-state filter, as KF-GINS, plus
     # the mounting states); None: as the data set says (nav.toml filter.scale_factors)
     scale_factors: bool | None = None
-    # the profile's white-noise densities (ARW, VRW) times this in the filter's Q;
+    # the sds of the sensors' process noise in the filter's Q (white, vibration,
+    # Gauss-Markov drives) times this;
     # None: as the data set says (nav.toml filter.process_noise_scale, default 1)
     process_noise_scale: float | None = None
     history_period: float = 1.0  # biases / covariance recorded every [s]

@@ -157,89 +157,169 @@ def summarize(res: NavResult, ds: Dataset, outages: Any) -> dict:
     return s
 
 
-def nees(res: NavResult, ds: Dataset, windows: list | None = None, inside: bool = True) -> dict:
-    """Normalised estimation error squared of the position (3 dof) and velocity (3 dof)
-    at the history epochs (every history_period) against the reference (truth, or the
-    RTK-fixed GNSS epochs interpolated to them, whose own sds are added to P). Returns per part
-    the mean, the two-sided 95 % bounds of the mean of N independent chi-square
-    samples, and the fraction above the 95 % quantile of one (5 % when honest); within
-    `windows` only when given (outside them with inside=False)."""
-    if len(res.bias_t) == 0:
-        return {}
-    tr, lat, lon, h, source = reference_track(ds)
+def _nees_stats(vals: list[float], dof: int = 3) -> dict:
+    """Mean of NEES samples, the two-sided 95 % bounds of the mean of N independent
+    chi-square(dof) samples, and the fraction above the 95 % quantile of one."""
+    a = np.array(vals)
+    n = len(a)
+    return {
+        "mean": float(a.mean()),
+        "dof": dof,
+        "epochs": n,
+        "bounds_95": [
+            float(chi2.ppf(0.025, dof * n) / n),
+            float(chi2.ppf(0.975, dof * n) / n),
+        ],
+        "fraction_above_95": float(np.mean(a > chi2.ppf(0.95, dof))),
+    }
+
+
+def _nees_truth(res: NavResult, ds: Dataset, sel: np.ndarray) -> tuple[list, list]:
+    """NEES samples against truth.csv (the IMU point) at the history epochs `sel`:
+    e = x - x_true, C = P (the filter's covariance there)."""
+    assert ds.truth is not None
+    tr = ds.truth
     tq = res.bias_t
-    if source == "truth" and ds.truth is not None:
-        vref = ds.truth.v
-        at_ref = (tq >= tr[0]) & (tq <= tr[-1])
-        ref_lat, ref_lon, ref_h = (np.interp(tq, tr, x) for x in (lat, lon, h))
-        ref_v = np.column_stack([np.interp(tq, tr, vref[:, i]) for i in range(3)])
-        sdp = sdv = np.zeros((len(tq), 3))
-        sol = (
-            np.interp(tq, res.t, res.lat),
-            np.interp(tq, res.t, res.lon),
-            np.interp(tq, res.t, res.h),
+    ok = sel & (tq >= tr.t[0]) & (tq <= tr.t[-1])
+    e_pos = _ned_error(
+        (np.interp(tq, res.t, res.lat), np.interp(tq, res.t, res.lon), np.interp(tq, res.t, res.h)),
+        tuple(np.interp(tq, tr.t, x) for x in (tr.lat, tr.lon, tr.h)),
+    )
+    ref_v = np.column_stack([np.interp(tq, tr.t, tr.v[:, i]) for i in range(3)])
+    v_sol = np.column_stack([np.interp(tq, res.t, res.v[:, i]) for i in range(3)])
+    e_vel = v_sol - ref_v
+    ok &= np.all(np.isfinite(e_vel), axis=1)
+    pos, vel = [], []
+    for i in np.nonzero(ok)[0]:
+        c = res.cov_pv[i]
+        pos.append(float(e_pos[i] @ np.linalg.solve(c[:3, :3], e_pos[i])))
+        vel.append(float(e_vel[i] @ np.linalg.solve(c[3:, 3:], e_vel[i])))
+    return pos, vel
+
+
+def _ned_error(sol: tuple, ref: tuple) -> np.ndarray:
+    """(north, east, up) [m] of sol = (lat, lon, h) minus ref = (lat, lon, h)."""
+    lat, lon, h = (np.asarray(x, dtype=float) for x in ref)
+    mm, nn = earth.radii(lat)
+    return np.column_stack(
+        [
+            (sol[0] - lat) * (mm + h),
+            (sol[1] - lon) * (nn + h) * np.cos(lat),
+            sol[2] - h,
+        ]
+    )
+
+
+def _nees_withheld(res: NavResult, ds: Dataset, sel: np.ndarray) -> tuple[list, list]:
+    """NEES samples against GNSS epochs the filter did not use, at the history epochs
+    `sel` (inside outages): the reference epochs around each history epoch (both within
+    0.3 s) interpolated to it, the solution's antenna there; e = x - z, C = P + R_ref
+    (the reference's stated sds: z is independent of the estimate)."""
+    g = ds.gnss
+    tq = res.bias_t
+    fixed = np.any(g.quality == Q_FIX)
+    gi = np.nonzero(g.quality == Q_FIX if fixed else np.ones(len(g), dtype=bool))[0]
+    if len(gi) < 2:
+        return [], []
+    tg = g.t[gi]
+    j = np.clip(np.searchsorted(tg, tq), 1, len(gi) - 1)
+    ok = sel & (tg[j - 1] <= tq) & (tq <= tg[j]) & (tg[j] - tg[j - 1] <= 0.3)
+    w = np.clip((tq - tg[j - 1]) / np.maximum(tg[j] - tg[j - 1], 1e-9), 0.0, 1.0)
+
+    def lerp(x: Any) -> Any:
+        x = np.asarray(x)[gi]
+        return (
+            x[j - 1] * (1 - w) + x[j] * w
+            if x.ndim == 1
+            else x[j - 1] * (1 - w)[:, None] + x[j] * w[:, None]
         )
-    else:
-        # the reference epochs around each history epoch (both within 0.3 s): the
-        # reference interpolated to it, the solution's antenna there
-        g = ds.gnss
-        m = g.quality == Q_FIX if source == "gnss_fixed" else np.ones(len(g), dtype=bool)
-        gi = np.nonzero(m)[0]
-        tg = g.t[gi]
-        j = np.clip(np.searchsorted(tg, tq), 1, len(gi) - 1)
-        at_ref = (tg[j - 1] <= tq) & (tq <= tg[j]) & (tg[j] - tg[j - 1] <= 0.3)
-        w = np.clip((tq - tg[j - 1]) / np.maximum(tg[j] - tg[j - 1], 1e-9), 0.0, 1.0)
 
-        def lerp(x: Any) -> Any:
-            x = np.asarray(x)[gi]
-            return (
-                x[j - 1] * (1 - w) + x[j] * w
-                if x.ndim == 1
-                else x[j - 1] * (1 - w)[:, None] + x[j] * w[:, None]
-            )
-
-        ref_lat, ref_lon, ref_h, ref_v = lerp(g.lat), lerp(g.lon), lerp(g.h), lerp(g.v)
-        sdp, sdv = np.nan_to_num(lerp(g.sd_pos)), np.nan_to_num(lerp(g.sd_vel))
-        sol = (
+    e_pos = _ned_error(
+        (
             np.interp(tq, res.t, res.ant_lat),
             np.interp(tq, res.t, res.ant_lon),
             np.interp(tq, res.t, res.ant_h),
-        )
-    mm, nn = earth.radii(ref_lat)
-    e_pos = np.column_stack(
-        [
-            (sol[0] - ref_lat) * (mm + ref_h),
-            (sol[1] - ref_lon) * (nn + ref_h) * np.cos(ref_lat),
-            sol[2] - ref_h,
-        ]
+        ),
+        (lerp(g.lat), lerp(g.lon), lerp(g.h)),
     )
+    sdp, sdv = np.nan_to_num(lerp(g.sd_pos))[:, [1, 0, 2]], np.nan_to_num(lerp(g.sd_vel))
     # a receiver velocity that is the mean over its window is compared with the solution
     # at the window's middle
-    tv = tq - (0.5 * ds.gnss_vel_window if source != "truth" else 0.0)
+    tv = tq - 0.5 * ds.gnss_vel_window
     v_sol = np.column_stack([np.interp(tv, res.t, res.v[:, i]) for i in range(3)])
-    e_vel = v_sol - ref_v
-    ok = at_ref & np.all(np.isfinite(e_vel), axis=1)
-    if windows is not None:
-        ok &= in_windows(tq, windows) if inside else ~in_windows(tq, windows)
-    out: dict = {"epochs": int(ok.sum()), "reference": source}
-    for name, e, sl, r in (
-        ("position", e_pos, slice(0, 3), sdp[:, [1, 0, 2]]),
-        ("velocity", e_vel, slice(3, 6), sdv),
-    ):
-        vals = []
-        for i in np.nonzero(ok)[0]:
-            c = res.cov_pv[i][sl, sl] + np.diag(r[i] ** 2)
-            vals.append(float(e[i] @ np.linalg.solve(c, e[i])))
-        if not vals:
+    e_vel = v_sol - lerp(g.v)
+    ok &= np.all(np.isfinite(e_vel), axis=1)
+    pos, vel = [], []
+    for i in np.nonzero(ok)[0]:
+        c = res.cov_pv[i]
+        cp = c[:3, :3] + np.diag(sdp[i] ** 2)
+        cv = c[3:, 3:] + np.diag(sdv[i] ** 2)
+        pos.append(float(e_pos[i] @ np.linalg.solve(cp, e_pos[i])))
+        vel.append(float(e_vel[i] @ np.linalg.solve(cv, e_vel[i])))
+    return pos, vel
+
+
+def _nees_prior(res: NavResult, ds: Dataset, windows: list | None, inside: bool) -> tuple:
+    """NEES samples at the GNSS updates (the epochs the filter uses are no independent
+    reference for its estimate after the update): the prediction before the update
+    against the epoch, e = h(x-) - z, C = H P- H' + R_ref with the reference's stated
+    sds (the normalised innovation squared of each block with the reference's noise,
+    Bar-Shalom, Li and Kirubarajan 2001, §5.4); reference-quality epochs only (RTK
+    fixed when the data has any)."""
+    g = ds.gnss
+    fixed = np.any(g.quality == Q_FIX)
+    pos, vel = [], []
+    for t, i, y, hph in res.gnss_prior:
+        if fixed and g.quality[i] != Q_FIX:
             continue
-        a = np.array(vals)
-        n = len(a)
-        out[name] = {
-            "mean": float(a.mean()),
-            "dof": 3,
-            "bounds_95": [float(chi2.ppf(0.025, 3 * n) / n), float(chi2.ppf(0.975, 3 * n) / n)],
-            "fraction_above_95": float(np.mean(a > chi2.ppf(0.95, 3))),
-        }
+        if windows is not None:
+            w = bool(in_windows(np.array([t]), windows)[0])
+            if w != inside:
+                continue
+        sdp = np.nan_to_num(g.sd_pos[i])[[1, 0, 2]]
+        pos.append(float(y[:3] @ np.linalg.solve(hph[:3, :3] + np.diag(sdp**2), y[:3])))
+        if len(y) == 6:
+            sdv = np.nan_to_num(g.sd_vel[i])
+            vel.append(float(y[3:] @ np.linalg.solve(hph[3:, 3:] + np.diag(sdv**2), y[3:])))
+    return pos, vel
+
+
+def nees(res: NavResult, ds: Dataset, windows: list | None = None, inside: bool = True) -> dict:
+    """Normalised estimation error squared of the position (3 dof) and velocity (3 dof)
+    against the reference; within `windows` only when given (outside them with
+    inside=False), else over the whole run. With truth.csv: e = x - x_true against the
+    filter's P at the history epochs (every history_period), the textbook NEES. Against
+    GNSS (the RTK-fixed epochs when the data has any) the reference is noisy and, where
+    the filter uses it, not independent of the estimate: inside the run's outages
+    (withheld epochs) the estimate at the history epochs against the reference
+    interpolated to them, C = P + R_ref; at the epochs the filter uses, the prediction
+    before the update against the epoch, C = H P- H' + R_ref (R_ref: the reference's
+    stated sds). Returns per part the mean, the two-sided 95 % bounds of the mean of N
+    independent chi-square samples, and the fraction above the 95 % quantile of one
+    (5 % when honest)."""
+    if len(res.bias_t) == 0:
+        return {}
+    _, _, _, _, source = reference_track(ds)
+    tq = res.bias_t
+    if windows is None:
+        sel = np.ones(len(tq), dtype=bool)
+    else:
+        sel = in_windows(tq, windows) if inside else ~in_windows(tq, windows)
+    if source == "truth":
+        pos, vel = _nees_truth(res, ds, sel)
+        how = "truth at the history epochs"
+    else:
+        # history epochs in the run's own outages only: elsewhere the filter has used
+        # the reference
+        pos, vel = _nees_withheld(res, ds, sel & in_windows(tq, res.outages))
+        pp, vv = _nees_prior(res, ds, windows, inside)
+        pos, vel = pos + pp, vel + vv
+        how = "withheld epochs at the history epochs; used epochs before their update"
+    out: dict = {"epochs": len(pos), "reference": source, "samples": how}
+    if pos:
+        out["position"] = _nees_stats(pos)
+    if vel:
+        out["velocity"] = _nees_stats(vel)
     return out
 
 

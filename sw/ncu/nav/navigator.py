@@ -383,8 +383,8 @@ class Navigator:
         )
         self.q_scale = float(q_scale)
         self.qc = kalman.noise_density(
-            self.prof.gyro_arw * self.q_scale,
-            self.prof.accel_vrw * self.q_scale,
+            self.prof.gyro_arw,
+            self.prof.accel_vrw,
             self.prof.gyro_gm_sd,
             self.prof.gyro_gm_tau,
             self.prof.accel_gm_sd,
@@ -423,6 +423,7 @@ class Navigator:
         self.t_next_nhc = self.t_next_zupt = self.t_next_hist = self.t
         self.stats = dict.fromkeys(STAT_KEYS, 0)
         self.nis_log: list = []
+        self.prior_log: list = []
         self.rows: list = []
         self.hist: list = []
         self.withheld = 0
@@ -478,7 +479,7 @@ class Navigator:
         c.gate = self.gate.copy()
         c.cum_t, c.cum_v = list(self.cum_t), list(self.cum_v)
         c.stats = dict(self.stats)
-        c.nis_log, c.rows, c.hist = [], [], []
+        c.nis_log, c.prior_log, c.rows, c.hist = [], [], [], []
         c.smooth_log = None
         c.windows = list(self.windows) + list(windows or [])
         c._progress = _Progress(1, False)
@@ -508,6 +509,10 @@ class Navigator:
             qf = (prof.accel_vibration * self.vib_f) ** 2 * imu_dt
             qc[kalman.ATT, kalman.ATT] += c_bl @ np.diag(qw) @ c_bl.T
             qc[kalman.VEL, kalman.VEL] += c_bl @ np.diag(qf) @ c_bl.T
+        if self.q_scale != 1.0:
+            # the sensors' process noise (white, vibration, Gauss-Markov drives) with
+            # its sds times the scale (NavConfig.process_noise_scale, `ncu tune`)
+            qc = qc * self.q_scale**2
         if self.sf_on:
             # scale factors (random constants): the corrected output's error on axis i
             # is ds_i times the mean rate / specific force on that axis (eq. 2.32-2.33
@@ -616,6 +621,13 @@ class Navigator:
             inp.sd_vel[i] * gain,
             w_b,
             dv_window,
+        )
+        # the prediction before the update, for the consistency check against this
+        # epoch (ncu.nav.evaluate.nees): the innovation and H P- H' (float64, not fed
+        # back into the filter)
+        h = np.asarray(meas.H, dtype=float)
+        self.prior_log.append(
+            (self.t, i, np.asarray(meas.y, dtype=float), h @ self.P.astype(float) @ h.T)
         )
         self.gated_update(meas)
         self.stats["gnss_used"] += 1
@@ -944,6 +956,7 @@ class Navigator:
             stats=stats,
             outages=list(self.windows),
             gnss_used=used_all,
+            gnss_prior=list(self.prior_log),
             imu_w=inp.w_in,
             imu_f=inp.f_in,
             smooth_log=self.smooth_log,

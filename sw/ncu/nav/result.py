@@ -50,4 +50,7 @@ class NavResult:
     # filter has no scale-factor states)
     scale_factors: np.ndarray = field(default_factory=lambda: np.zeros((0, 6)))  # [K,6]
     smooth_log: list | None = None  # what the smoother needs (NavConfig.smooth)
+    # per GNSS update: (t, epoch index, innovation y = h(x-) - z, H P- H'), the
+    # prediction before the update (rows: position N, E, U, then the velocity rows)
+    gnss_prior: list = field(default_factory=list)
     smoothed: Smoothed | None = None

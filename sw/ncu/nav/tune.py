@@ -10,12 +10,13 @@ split, GNSS at 1 Hz:
    spread, `ImuProfile.gyro_vibration`, `accel_vibration`): every pair of
    `GYRO_VIBRATION` x `ACCEL_VIBRATION`; the rule: the smallest mean over the lengths
    of the series' mean of the outage maxima (ties: the smaller factors);
-2. the process noise scale (the profile's white-noise densities ARW and VRW times k in
-   the filter's Q: the Allan profile is measured at a standstill and under-states the
-   noise of driving), with the factors of step 1: the rule: the smallest k of
-   `NOISE_SCALES` whose position NEES inside the outages (pooled over the lengths) has
-   a mean at most 3, the mean of a chi-square with 3 degrees of freedom (an honest
-   1-sigma); the largest k when none does;
+2. the process noise scale (the sds of the sensors' process noise in the filter's Q,
+   white, vibration and Gauss-Markov drives, times k: neither a standstill nor the
+   vibration factors say how much of it reaches the errors while driving), with the
+   factors of step 1: the rule: the k of `NOISE_SCALES` whose position NEES inside the
+   outages (pooled over the lengths, against the withheld GNSS with its stated sds,
+   `ncu.nav.evaluate.nees`) is closest to 3, the mean of a chi-square with 3 degrees
+   of freedom (an honest 1-sigma), as a ratio (|ln(NEES / 3)|; ties: the larger k);
 3. the scale-factor states, with the settings of steps 1 and 2: on when they lower
    the mean of the outage maxima of step 1's measure, else off.
 
@@ -25,6 +26,7 @@ every candidate's figures.
 
 from __future__ import annotations
 
+import math
 from dataclasses import replace
 from typing import Any
 
@@ -38,7 +40,7 @@ from ncu.records import Dataset
 
 GYRO_VIBRATION = (0.5, 1.0, 2.0)
 ACCEL_VIBRATION = (0.0, 0.5, 1.0, 2.0)
-NOISE_SCALES = (1.0, 1.5, 2.0, 3.0, 4.0, 6.0)
+NOISE_SCALES = (0.25, 0.35, 0.5, 0.7, 1.0, 1.4, 2.0, 2.8, 4.0)  # steps of sqrt(2)
 NEES_TARGET = 3.0  # mean of chi-square(3)
 
 
@@ -121,16 +123,14 @@ def tune(
     prof1 = replace(prof, gyro_vibration=gv, accel_vibration=av)
     # 2. process noise scale
     noise = []
-    k_sel = None
     for k in NOISE_SCALES:
         sc = _score(head, replace(base, profile=prof1, process_noise_scale=k), series, gnss_rate)
         noise.append({"process_noise_scale": k, **sc})
         say(f"noise scale {k:g}: NEES pos in outages {sc['nees_position']:.2f}")
-        if sc["nees_position"] <= NEES_TARGET:
-            k_sel = k
-            break
-    if k_sel is None:
-        k_sel = NOISE_SCALES[-1]
+    k_sel = min(
+        noise,
+        key=lambda r: (abs(math.log(r["nees_position"] / NEES_TARGET)), -r["process_noise_scale"]),
+    )["process_noise_scale"]
     sc_off = next(r for r in noise if r["process_noise_scale"] == k_sel)
     # 3. scale-factor states
     cfg2 = replace(base, profile=prof1, process_noise_scale=k_sel)
@@ -165,7 +165,7 @@ def format_tune(r: dict) -> str:
             f"    {v['gyro_vibration']:>4g} / {v['accel_vibration']:<4g} {v['mean_max_m']:.3f} m"
             f"  (NEES pos {v['nees_position']:.2f})"
         )
-    lines.append("  process noise scale: position NEES inside the outages (goal <= 3)")
+    lines.append("  process noise scale: position NEES inside the outages (closest to 3)")
     for v in r["process_noise"]:
         lines.append(
             f"    {v['process_noise_scale']:>4g} NEES {v['nees_position']:.2f}, "
