@@ -316,6 +316,24 @@ def _sim_check(args: argparse.Namespace) -> int:
         f"gyro z {100 * max(abs(x) for x in g_err):.3f} %, accel x "
         f"{100 * max(abs(x) for x in a_err):.3f} %"
     )
+    print(
+        "stop and go (MEMS, 2 deg / 3 deg mounting, 2 cm GNSS at 1 Hz, 15 s outages; "
+        "reported, not a goal): mean over the seeds of the outage max and its NEES"
+    )
+    seeds = range(min(args.seeds, 4))
+    for sf in (False, True):
+        rows = [simcheck.stop_and_go_check(seed, scale_errors=sf) for seed in seeds]
+        label = "unmodelled scale-factor errors" if sf else "no scale-factor errors"
+        print(f"  {label} ({len(rows)} seeds):")
+        for j, (case, start) in enumerate(simcheck.STOP_AND_GO_STARTS):
+            cs = [r[j] for r in rows]
+            n = len(cs)
+            print(
+                f"    from {start:5.1f} s, {case:<29}: max "
+                f"{sum(c.outage_max_error_m for c in cs) / n:.2f} m, NEES pos "
+                f"{sum(c.nees_position for c in cs) / n:.2f} vel "
+                f"{sum(c.nees_velocity for c in cs) / n:.2f}"
+            )
     print("all goals met" if ok else "GOALS NOT MET")
     return 0 if ok else 1
 

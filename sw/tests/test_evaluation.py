@@ -300,6 +300,18 @@ def test_white_gnss_noise_is_smoothed_and_passes_the_gate(rate, profile):
     assert 1.0 < c.nees_position < 6.0 and 0.5 < c.nees_velocity < 6.0, c
 
 
+def test_leaving_a_standstill_into_turns():
+    """A simulated stop, 8 s at rest and away into 30 deg/s turns (MEMS, unknown
+    mounting, 2 cm GNSS at 1 Hz): a 15 s outage from the moment the vehicle leaves is
+    no worse than one on a straight road at 10 m/s (the ZARU at rest holds the gyro
+    biases; nothing in leaving a standstill is mis-modelled), and its NEES is not
+    over-confident."""
+    cases = (simcheck.STOP_AND_GO_STARTS[1], simcheck.STOP_AND_GO_STARTS[3])
+    leave, straight = simcheck.stop_and_go_check(0, cases=cases)
+    assert leave.outage_max_error_m <= straight.outage_max_error_m <= 1.0, (leave, straight)
+    assert 0 < leave.nees_position <= 3.0 and 0 < leave.nees_velocity <= 3.0, leave
+
+
 def test_profiles_are_data_not_drive_constants():
     """The profiles in the code are generic; the default for data without one is the
     conservative generic MEMS (worse than the MEMS the simulator draws from)."""

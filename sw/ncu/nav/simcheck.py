@@ -8,7 +8,10 @@ sim-check` prints them; the tests assert them):
 - `noise_check`: white GNSS position noise (1.5 m horizontal 1-sigma, as the data
   states) at 1 Hz, IMU rates 10, 75, 100 Hz, tactical and MEMS profiles: the RMS
   horizontal error outside the outage against the raw GNSS error, the fraction of
-  clean epochs the integrity gate rejected or de-weighted, and the NEES.
+  clean epochs the integrity gate rejected or de-weighted, and the NEES;
+- `stop_and_go_check`: a stop, a standstill and leaving it into tight turns (MEMS,
+  unknown mounting, RTK-like GNSS): outages starting at rest, as the vehicle leaves and
+  after it, against one on a straight road (reported, not a goal).
 """
 
 from __future__ import annotations
@@ -217,3 +220,91 @@ def scale_factor_check(
         tri(est[3:]),
         float(np.hypot(dn, de)[m].max()),
     )
+
+
+# a stop, a standstill and leaving it into tight turns: (name, outage start [s])
+STOP_AND_GO_STARTS = (
+    ("at rest, 3 s before leaving", 135.0),
+    ("as the vehicle leaves", 138.0),
+    ("6 s after leaving", 144.0),
+    ("straight road (reference)", 100.0),
+)
+
+
+def stop_and_go_drive() -> list[simulate.Segment]:
+    """The first 120 s of `turns_drive` (at 10 m/s), then a stop (10 s at -1 m/s^2),
+    8 s at rest (130..138 s), and away at 1.5 m/s^2 into tight turns (30, -30, 20
+    deg/s at 6 m/s), a straight, a bend and 30 s more."""
+    s = simulate.Segment
+    return turns_drive(120.0)[:9] + [
+        s(10.0, accel=-1.0),
+        s(8.0),
+        s(4.0, accel=1.5),
+        s(3.0, turn_rate=30 * DEG),
+        s(3.0, turn_rate=-30 * DEG),
+        s(4.0, turn_rate=20 * DEG),
+        s(6.0),
+        s(6.0, turn_rate=-15 * DEG),
+        s(30.0),
+    ]
+
+
+@dataclass(frozen=True)
+class StopAndGoCheck:
+    seed: int
+    case: str
+    start: float
+    outage_max_error_m: float
+    nees_position: float
+    nees_velocity: float
+
+
+def stop_and_go_check(
+    seed: int,
+    *,
+    outage: float = 15.0,
+    scale_errors: bool = False,
+    cases: tuple[tuple[str, float], ...] = STOP_AND_GO_STARTS,
+) -> list[StopAndGoCheck]:
+    """The stop-and-go drive (`stop_and_go_drive`) with a MEMS IMU at 100 Hz mounted
+    2 deg pitched and 3 deg yawed (estimated online), RTK-like GNSS (2 cm horizontal,
+    3 cm vertical, 5 cm/s, 1 Hz): one `outage` s outage at each start of `cases`
+    (default `STOP_AND_GO_STARTS`), its maximum horizontal error and the NEES inside it (against
+    the truth). With `scale_errors` the IMU has 0.5 % gyro z and 1 % accelerometer
+    scale-factor errors the 17-state filter does not model."""
+    gn = simulate.GnssNoise(sd_horizontal=0.02, sd_vertical=0.03, sd_velocity=0.05, rate=1.0)
+    ds = simulate.simulate(
+        stop_and_go_drive(),
+        name=f"sim-stop-go-{seed}",
+        lat0=math.radians(44.23),
+        lon0=math.radians(-76.49),
+        h0=90.0,
+        speed0=10.0,
+        azimuth0=0.3,
+        imu_rate=100.0,
+        profile=MEMS,
+        gnss=gn,
+        seed=seed,
+        oversample=4,
+        misalignment=(0.0, 2 * DEG, 3 * DEG),
+        scale_errors=((0.0, 0.0, 0.005), (0.01, 0.01, 0.01)) if scale_errors else None,
+    )
+    t0 = float(ds.gnss.t[0])
+    out = []
+    for case, start in cases:
+        res = run(ds, NavConfig(), [(start, outage)], gnss_rate=1.0)
+        t, dn, de, _ = horizontal_errors(res, ds)
+        win = (t0 + start, t0 + start + outage)
+        m = (t >= win[0]) & (t < win[1])
+        ne = nees(res, ds, [win])
+        out.append(
+            StopAndGoCheck(
+                seed,
+                case,
+                start,
+                float(np.hypot(dn, de)[m].max()),
+                ne["position"]["mean"],
+                ne["velocity"]["mean"],
+            )
+        )
+    return out
