@@ -150,7 +150,11 @@ def mounting(ds: Dataset, gnss_rate: float | None = None) -> dict:
     the levers IMU -> point: lateral point (0, a, -b), vertical point (0, -c, -b)."""
     from ncu import navigate
 
-    res = navigate.run(ds, navigate.NavConfig(constraints=False), [], gnss_rate=gnss_rate)
+    # the sensors' process noise as the profile states it (scale 1, not the data's
+    # filter.process_noise_scale): `ncu tune` chooses that scale after this estimate,
+    # on the data set it returns, so the estimate must not depend on the choice
+    cfg = navigate.NavConfig(constraints=False, process_noise_scale=1.0)
+    res = navigate.run(ds, cfg, [], gnss_rate=gnss_rate)
     c_bl = attitude.dcm_from_euler(*res.rpy.T)
     vb = np.einsum("kji,kj->ki", c_bl, res.v)
     k0 = int(np.searchsorted(ds.imu.t, res.t[0]))
