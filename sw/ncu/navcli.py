@@ -327,12 +327,12 @@ def _sim_check(args: argparse.Namespace) -> int:
         print(f"  {label} ({len(rows)} seeds):")
         for j, (case, start) in enumerate(simcheck.STOP_AND_GO_STARTS):
             cs = [r[j] for r in rows]
-            n = len(cs)
+            k = len(cs)
             print(
                 f"    from {start:5.1f} s, {case:<29}: max "
-                f"{sum(c.outage_max_error_m for c in cs) / n:.2f} m, NEES pos "
-                f"{sum(c.nees_position for c in cs) / n:.2f} vel "
-                f"{sum(c.nees_velocity for c in cs) / n:.2f}"
+                f"{sum(c.outage_max_error_m for c in cs) / k:.2f} m, NEES pos "
+                f"{sum(c.nees_position for c in cs) / k:.2f} vel "
+                f"{sum(c.nees_velocity for c in cs) / k:.2f}"
             )
     print("all goals met" if ok else "GOALS NOT MET")
     return 0 if ok else 1
