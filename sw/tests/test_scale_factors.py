@@ -48,6 +48,20 @@ def test_filter_table_in_nav_toml():
         data.check_settings({"filter": {"scale_factor": True}}, "--set")
 
 
+def test_tune_noise_scale_rule():
+    """ncu tune's process noise scale: the candidate whose outage NEES is closest to 3
+    as a ratio (1.5 is as far from 3 as 6), ties to the larger scale."""
+    from ncu.nav.tune import choose_noise_scale
+
+    def rows(pairs):
+        return [{"process_noise_scale": k, "nees_position": x} for k, x in pairs]
+
+    assert choose_noise_scale(rows([(0.35, 3.35), (0.5, 2.16), (1.0, 1.16)])) == 0.35
+    assert choose_noise_scale(rows([(0.5, 6.0), (1.0, 1.5)])) == 1.0
+    assert choose_noise_scale(rows([(0.5, 7.0), (1.0, 1.6)])) == 1.0
+    assert choose_noise_scale(rows([(0.5, 4.0), (1.0, 2.0)])) == 0.5
+
+
 @pytest.mark.slow
 def test_drive_nav_toml_holds_what_ncu_tune_chooses(drive_dir):  # noqa: F811
     """`ncu tune` on the drive's first half (minutes: -m slow) chooses the values its

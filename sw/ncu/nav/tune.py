@@ -87,6 +87,17 @@ def _score(
     }
 
 
+def choose_noise_scale(rows: list[dict]) -> float:
+    """Step 2's rule: of the candidates' {"process_noise_scale", "nees_position"}, the
+    scale whose NEES is closest to `NEES_TARGET` as a ratio (|ln(NEES / 3)|; ties:
+    the larger scale, the more conservative filter)."""
+    best = min(
+        rows,
+        key=lambda r: (abs(math.log(r["nees_position"] / NEES_TARGET)), -r["process_noise_scale"]),
+    )
+    return float(best["process_noise_scale"])
+
+
 def tune(
     ds: Dataset,
     *,
@@ -127,10 +138,7 @@ def tune(
         sc = _score(head, replace(base, profile=prof1, process_noise_scale=k), series, gnss_rate)
         noise.append({"process_noise_scale": k, **sc})
         say(f"noise scale {k:g}: NEES pos in outages {sc['nees_position']:.2f}")
-    k_sel = min(
-        noise,
-        key=lambda r: (abs(math.log(r["nees_position"] / NEES_TARGET)), -r["process_noise_scale"]),
-    )["process_noise_scale"]
+    k_sel = choose_noise_scale(noise)
     sc_off = next(r for r in noise if r["process_noise_scale"] == k_sel)
     # 3. scale-factor states
     cfg2 = replace(base, profile=prof1, process_noise_scale=k_sel)
