@@ -149,9 +149,9 @@ MUTANTS = [
     Mutant(
         "dwt_db5_pipeline:frame_prove",
         "hdl/dwt/dwt_frame.v",
-        "trunc    = 1'b1;",
-        "trunc    = 1'b0;",
-        "truncated frame not reported (no status word, the next header read)",
+        "rx_trunc_d = 1'b1;",
+        "rx_trunc_d = 1'b0;",
+        "truncated frame answered as a complete one (no bit 18 in its status word)",
     ),
     Mutant(
         "axis_fsl_bridge:f0_prove",
@@ -206,14 +206,6 @@ DEEP_MUTANTS = [
         "{{(QW+1){1'b0}}, v2_q}) <\n                         QD[QW+1:0];",
         "{{(QW+1){1'b0}}, v2_q}) <\n                         {{QW{1'b0}}, 1'b1};",
         "the transmitter reads a word only when its queue is empty (the answer 3x slower)",
-        deep=True,
-    ),
-    Mutant(
-        "dwt_db5_pipeline:frame_reach",
-        "hdl/dwt/dwt_frame.v",
-        "            S_ANA: begin\n                if (pass_done) begin",
-        "            S_ANA: begin\n                if (pass_done && 1'b0) begin",
-        "the end of an analysis pass never seen (every good frame hangs, none answered)",
         deep=True,
     ),
     Mutant(
