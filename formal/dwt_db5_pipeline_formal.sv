@@ -32,7 +32,10 @@
 // Covers (F_DEEP = 1): an output frame completed, a truncated frame reported, the output
 // link full with a word waiting, a header read while another frame is unanswered;
 // (F_DEEP = 0) a truncated frame's status word, a bad header's frame consumed and
-// answered, the output link full with a word waiting.
+// answered, the output link full with a word waiting. With F_REACH = 1 (the frame_reach
+// task) one reach target instead: a good header's output frame completed, a truncated
+// frame reported, the output link full with a word waiting; a trace violating
+// reach_frame is its witness.
 
 `default_nettype none
 
@@ -45,9 +48,12 @@ module dwt_db5_pipeline_formal #(
     parameter integer C_MEM_STYLE    = 2,
     parameter integer F_LIVE         = 0,
     parameter integer F_BOUND        = 200,
-    // 1: the input data are 0 except the header's fields (the deep cover task)
+    // 1: the input data are 0 except the header's fields (the deep tasks)
     parameter integer F_ZERO_DATA    = 0,
-    parameter integer F_DEEP         = 0
+    // 1: the covers of whole frames (frame_deep_cover)
+    parameter integer F_DEEP         = 0,
+    // 1: the reach target of whole frames (frame_reach, see below)
+    parameter integer F_REACH        = 0
 ) (
     input wire        clk,
     input wire        rst,
@@ -58,6 +64,10 @@ module dwt_db5_pipeline_formal #(
 );
 
     wire        s_read;
+    // deep tasks (F_ZERO_DATA = 1): the core reads constant 0 samples (headers stay
+    // free), so its sample memories and data registers hold constants that the .sby's
+    // opt removes; the assumption below states the same for the model's reading
+    wire [31:0] s_data_dut = (F_ZERO_DATA != 0 && !s_control) ? 32'd0 : s_data;
     wire        m_write;
     wire [31:0] m_data;
     wire        m_control;
@@ -67,7 +77,7 @@ module dwt_db5_pipeline_formal #(
         .C_MACS(C_MACS), .C_MEDIAN_STYLE(C_MEDIAN_STYLE), .C_MEM_STYLE(C_MEM_STYLE)
     ) dut (
         .FSL_Clk(clk), .FSL_Rst(rst),
-        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data),
+        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data_dut),
         .FSL_S_Control(s_control), .FSL_S_Exists(s_exists),
         .FSL_M_Clk(1'b0), .FSL_M_Write(m_write), .FSL_M_Data(m_data),
         .FSL_M_Control(m_control), .FSL_M_Full(m_full));
@@ -294,6 +304,33 @@ module dwt_db5_pipeline_formal #(
             cover (f_trunc_rep);
             cover (f_bad_rep);
             cover (f_held);
+        end
+    end
+
+    // ------------------------------------------------------------------ deep reach
+    // F_REACH = 1 (the frame_reach task, expect fail): a trace violating reach_frame is
+    // the witness of whole frames: an output frame of a good header completed
+    // (f_good_done: a complete good frame's status word, not truncated, after all its
+    // f_exp0 data words: what a hung or misreporting core cannot fake), a truncated frame
+    // reported (f_trunc_rep) and the output link full with a word waiting (f_held).
+    // The .sby removes every other assertion.
+    // The search is narrowed (a witness under narrower inputs is still one): no reset
+    // after the first, the input link never empty, every header 0x31 (tag 0, mode 3:
+    // the coefficients, 1 level: the shortest answer).
+    reg f_good_done = 1'b0;
+    always @(*) if (F_REACH != 0 && f_init) begin
+        assume (!rst && s_exists);
+        if (s_control) assume (s_data == 32'h31);
+    end
+    always @(posedge clk) begin
+        if (f_init && !rst && push_st && f_n != 2'd0 && f_cl0 && !f_bad0 && !din[18] &&
+            f_push == f_exp0) begin
+            f_good_done <= 1'b1;
+        end
+    end
+    always @(*) if (f_init && !rst) begin
+        if (F_REACH != 0) begin
+            reach_frame: assert (!(f_good_done && f_trunc_rep && f_held));
         end
     end
 

@@ -209,6 +209,15 @@ DEEP_MUTANTS = [
         deep=True,
     ),
     Mutant(
+        "dwt_db5_pipeline:frame_reach",
+        "hdl/dwt/dwt_frame.v",
+        "end else if (ana_ok) begin",
+        "end else if (ana_ok && 1'b0) begin",
+        "a complete frame's analysis never moves on (no good frame answered; truncated "
+        "frames still are)",
+        deep=True,
+    ),
+    Mutant(
         "uart_rx:n81_reach_slow",
         "hdl/uart/uart_rx.v",
         "                            valid_q <= 1'b1;",
