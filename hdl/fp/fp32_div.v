@@ -15,13 +15,13 @@
 //
 // Datapath: unpack and normalise both significands (leading-zero count + shift) into
 // the recurrence registers; IT = ceil(26 / C_RADIX_BITS) iteration clocks compute
-// Q = floor(ma * 2^(NQ-1) / mb), NQ = IT * C_RADIX_BITS >= 26 bits (the quotient in
-// [0.5, 2) with 24 bits, a guard bit and at least one more), the remainder's nonzero
-// test gives the sticky bit; then fp32_round denormalises, rounds and packs. Two
-// quotient bits are one radix-4 digit chosen from three subtractions in parallel
-// (2r - d, 2r - 2d, 2r - 3d; 3d is formed beside the normalisation), so radix 2 is one
-// carry chain per clock and radix 4 two. C_LATENCY adds registers on the two
-// longest paths outside the recurrence:
+// Q = floor(ma * 2^(NQ-1) / mb), NQ = 26 or 27 bits (the quotient in [0.5, 2) with 24
+// bits, a guard bit and one more at radix 16), the remainder's nonzero test gives the
+// sticky bit; then fp32_round denormalises, rounds and packs. Each iteration is one
+// fp_div_step: C_RADIX_BITS quotient bits from 2^C_RADIX_BITS - 1 subtractions in
+// parallel (the divisor's odd multiples are formed beside the normalisation and in the
+// first iteration), so every radix is one carry chain per clock. C_LATENCY adds
+// registers on the two longest paths outside the recurrence:
 //   C_LATENCY  registers
 //     IT + 2   (none: fp32_round in one clock after the last iteration)
 //     IT + 3   inside fp32_round (between the rounding decision and the increment)
@@ -67,7 +67,14 @@ module fp32_div #(
     // ---------------------------------------------------------------- parameters
     localparam integer K  = C_RADIX_BITS;
     localparam integer IT = (26 + K - 1) / K;
-    localparam integer NQ = IT * K;
+    localparam integer QW = IT * K;
+    // K = 4 divides by 2 * mb (see the recurrence): one bit of QW unused
+    localparam integer DS = (K == 4) ? 1 : 0;
+    localparam integer NQ = QW - DS;
+    localparam integer W  = 24 + DS;            // width of the divisor
+    localparam integer NO = 1 << (K - 1);       // its odd multiples 1, 3, .. 2^K - 1
+    localparam integer NA = (NO < 4) ? NO : 4;  // those formed beside the counts (<= 7)
+    localparam integer MW = W + K;              // their width
     localparam integer ROUND_REG = (C_LATENCY >= IT + 3) ? 1 : 0;
     localparam integer PRE       = (C_LATENCY >= IT + 4) ? 1 : 0;
     localparam integer NORM_REG  = (C_LATENCY == IT + 5) ? 1 : 0;
@@ -136,9 +143,24 @@ module fp32_div #(
     // operands as offered; PRE = 1: operands and counts registered, the normalising
     // shifts and the exponent in the next clock
     wire [4:0]  in_lz_a, in_lz_b;
-    // 3 * b's significand as stored, beside the counts (< 2^26)
+    // the odd multiples 1, 3, 5, 7 of b's significand as stored (< 2^27), as many as
+    // NA, beside the counts: one adder each
     wire [23:0] in_sig_b = {in_b[30:23] != 8'd0, in_b[22:0]};
-    wire [25:0] in_b3    = {2'b00, in_sig_b} + {1'b0, in_sig_b, 1'b0};
+    wire [26:0] in_s     = {3'b000, in_sig_b};
+    reg  [27*NA-1:0] in_bo;
+
+    always @* begin : odd_in
+        integer j;
+        in_bo = {27*NA{1'b0}};
+        for (j = 0; j < NA; j = j + 1) begin
+            case (j)
+                0:       in_bo[j * 27 +: 27] = in_s;
+                1:       in_bo[j * 27 +: 27] = in_s + (in_s << 1);
+                2:       in_bo[j * 27 +: 27] = in_s + (in_s << 2);
+                default: in_bo[j * 27 +: 27] = (in_s << 3) - in_s;
+            endcase
+        end
+    end
 
     lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_a (
         .in_data({in_a[30:23] != 8'd0, in_a[22:0]}), .out_count(in_lz_a));
@@ -148,7 +170,7 @@ module fp32_div #(
     reg  [31:0] pre_b_q;
     reg  [4:0]  pre_lz_a_q;
     reg  [4:0]  pre_lz_b_q;
-    reg  [25:0] pre_b3_q;
+    reg  [27*NA-1:0] pre_bo_q;
 
     always @(posedge clk) begin
         if (accept) begin
@@ -156,7 +178,7 @@ module fp32_div #(
             pre_b_q    <= in_b;
             pre_lz_a_q <= in_lz_a;
             pre_lz_b_q <= in_lz_b;
-            pre_b3_q   <= in_b3;
+            pre_bo_q   <= in_bo;
         end
     end
 
@@ -164,7 +186,7 @@ module fp32_div #(
     wire [31:0] op_b = (PRE != 0) ? pre_b_q : in_b;
     wire [4:0]  lz_a = (PRE != 0) ? pre_lz_a_q : in_lz_a;
     wire [4:0]  lz_b = (PRE != 0) ? pre_lz_b_q : in_lz_b;
-    wire [25:0] b3   = (PRE != 0) ? pre_b3_q : in_b3;
+    wire [27*NA-1:0] bo = (PRE != 0) ? pre_bo_q : in_bo;
     wire        load = (PRE != 0) ? load_q : accept;
 
     // ---------------------------------------------------------------- unpack
@@ -182,9 +204,8 @@ module fp32_div #(
         .out_nan(b_nan), .out_snan(b_snan), .out_sig(b_raw), .out_exp(b_exp_raw));
 
     wire [23:0]       a_sig  = a_raw << lz_a;
-    wire [23:0]       b_sig  = b_raw << lz_b;
-    // 3 * b (< 2^26 before and after the shift: b_raw < 2^(24 - lz))
-    wire [25:0]       b_sig3 = b3 << lz_b;
+    // b's significand as stored is bo's first multiple
+    wire              unused_b_raw = ^b_raw;
 
     wire inv_op = (a_zero && b_zero) || (a_inf && b_inf);
     // {nan, invalid, divide-by-zero, inf, zero, sign}
@@ -202,59 +223,66 @@ module fp32_div #(
     wire signed [10:0] exp_d    = exp_base + {{5{lz_diff[5]}}, lz_diff};
 
     // ---------------------------------------------------------------- recurrence
-    // partial remainder r < 2 * mb (25 bits). Radix 2 (C_RADIX_BITS = 1): quotient bit
-    // = (r >= mb), r = 2 * (r - bit * mb). Radix 4 (two bits, the same two steps): digit
-    // q = floor(2r / mb) in 0..3 from the signs of 2r - k * mb (k = 1, 2, 3), r =
-    // 2 * (2r - q * mb)
+    // partial remainder r < 2d (W + 1 bits), d = mb (K = 1, 2) or 2 * mb (K = 4). Each
+    // clock is one fp_div_step: digit q = floor(2^(K-1) r / d) from the signs of
+    // 2^(K-1) r - k d (k = 1 .. 2^K - 1, one carry chain each, in parallel), r = 2 *
+    // (2^(K-1) r - q d). The odd multiples k d are registers: d, 3d, 5d, 7d at the load
+    // (formed beside the counts, shifted with the significand); for K = 4, 9d .. 15d =
+    // 8d + d .. 8d + 7d (one adder each) a clock later, all ones (never chosen)
+    // meanwhile. K = 4 divides by 2 * mb so that the first digit, floor(4 ma / mb) < 8,
+    // needs no more than 7d: its top bit is 0 and the quotient has NQ = QW - 1 bits.
     reg  [5:0]         spec_q;
     reg  signed [10:0] exp_q;
-    reg  [23:0]        div_q;
-    reg  [25:0]        div3_q;
-    reg  [24:0]        rem_q;
-    reg  [NQ-1:0]      quo_q;
+    reg  [NO*MW-1:0]   mo_q, mo_d;      // odd multiples (2j + 1) d at [j * MW +: MW]
+    reg  [W:0]         rem_q;
+    reg  [QW-1:0]      quo_q;
 
-    wire [24:0]  rem_next;
-    wire [K-1:0] step_bits;
+    wire [W:0]    rem_next;
+    wire [K-1:0]  step_bits;
+    wire [MW-1:0] d8 = mo_q[0 +: MW] << 3;
 
-    genvar j;
+    // the multiples as loaded: (2j + 1) mb < 2^(24 + K) before and after the shift
+    // (b_raw < 2^(24 - lz)), times 2^DS; those formed a clock later all ones
+    wire [NO*MW-1:0] mo_load;
+
+    genvar g;
     generate
-        if (K == 1) begin : g_radix2
-            wire [25:0] diff = {1'b0, rem_q} - {2'b00, div_q};
-            assign step_bits = !diff[25];
-            assign rem_next  = {(diff[25] ? rem_q[23:0] : diff[23:0]), 1'b0};
-            wire unused_div3 = ^div3_q;
-        end else begin : g_radix4
-            wire [24:0] r [0:K/2];
-            assign r[0] = rem_q;
-            for (j = 0; j < K / 2; j = j + 1) begin : g_digit
-                // 2r < 4 * mb < 2^26 and k * mb < 2^26: signs at bit 26
-                wire [26:0] r2 = {1'b0, r[j], 1'b0};
-                wire [26:0] t1 = r2 - {3'b000, div_q};
-                wire [26:0] t2 = r2 - {2'b00, div_q, 1'b0};
-                wire [26:0] t3 = r2 - {1'b0, div3_q};
-                // the kept value is < mb < 2^24
-                wire [23:0] kept = !t3[26] ? t3[23:0] : !t2[26] ? t2[23:0] :
-                                   !t1[26] ? t1[23:0] : r2[23:0];
-                assign step_bits[K-1-2*j -: 2] = !t3[26] ? 2'd3 : !t2[26] ? 2'd2 :
-                                                 !t1[26] ? 2'd1 : 2'd0;
-                assign r[j+1] = {kept, 1'b0};
-                wire unused_t = ^{t1[25:24], t2[25:24], t3[25:24], r2[26:24]};
+        for (g = 0; g < NO; g = g + 1) begin : g_load
+            if (g < NA) begin : g_now
+                wire [31:0] sh = ({5'd0, bo[g * 27 +: 27]} << lz_b) << DS;
+                assign mo_load[g * MW +: MW] = sh[MW-1:0];
+                wire unused_sh = ^sh[31:MW];
+            end else begin : g_later
+                assign mo_load[g * MW +: MW] = {MW{1'b1}};
             end
-            assign rem_next = r[K/2];
         end
     endgenerate
 
+    always @* begin : multiples
+        integer j;
+        mo_d = mo_q;
+        if (load) begin
+            mo_d = mo_load;
+        end else begin
+            for (j = 4; j < NO; j = j + 1) begin
+                mo_d[j * MW +: MW] = d8 + mo_q[(j - 4) * MW +: MW];
+            end
+        end
+    end
+
+    fp_div_step #(.C_RADIX_BITS(K), .C_DIV_WIDTH(W)) u_step (
+        .in_r(rem_q), .in_odd(mo_q), .out_digit(step_bits), .out_r(rem_next));
+
     always @(posedge clk) begin
+        mo_q <= mo_d;
         if (load) begin
             spec_q <= spec_d;
             exp_q  <= exp_d;
-            div_q  <= b_sig;
-            div3_q <= b_sig3;
-            rem_q  <= {1'b0, a_sig};
-            quo_q  <= {NQ{1'b0}};
+            rem_q  <= {{(W + 1 - 24){1'b0}}, a_sig};
+            quo_q  <= {QW{1'b0}};
         end else if (iterate) begin
             rem_q  <= rem_next;
-            quo_q  <= {quo_q[NQ-K-1:0], step_bits};
+            quo_q  <= {quo_q[QW-K-1:0], step_bits};
         end
     end
 
@@ -262,12 +290,13 @@ module fp32_div #(
     // Q in [2^(NQ-1), 2^NQ) when ma >= mb, else one bit shorter (fp32_round normalises);
     // its top 26 bits go to fp32_round, the rest and the remainder to the sticky bit
     wire               sticky;
+    wire               unused_quo = quo_q[QW-1];
 
     generate
         if (NQ > 26) begin : g_more
-            assign sticky = (|quo_q[NQ-27:0]) || (rem_q != 25'd0);
+            assign sticky = (|quo_q[NQ-27:0]) || (rem_q != {(W + 1){1'b0}});
         end else begin : g_exact
-            assign sticky = (rem_q != 25'd0);
+            assign sticky = (rem_q != {(W + 1){1'b0}});
         end
     endgenerate
     wire [31:0]        result_d;

@@ -18,14 +18,14 @@
 // any NaN result is 0x7FC00000, a signalling NaN raises invalid, 1/0 = Inf with
 // divide-by-zero, 1/Inf = 0.
 //
-// Datapath: accept (decode, significand M and 3M, exponent), IT = ceil(27 /
-// C_RADIX_BITS) iteration clocks of a restoring recurrence giving Q = 2/M to NQ = IT *
-// C_RADIX_BITS >= 27 bits (integer bit, 23 fraction bits, up to 2 more for a subnormal
-// result, the guard bit) and the remainder (sticky), then one clock to round and pack
-// (C_LATENCY = IT + 2) or two (IT + 3: a register between the rounding decision and
-// the increment). Two quotient bits are one radix-4 digit chosen from three
-// subtractions in parallel (2r - M, 2r - 2M, 2r - 3M), so radix 2 is one carry chain
-// per clock and radix 4 two.
+// Datapath: accept (decode, significand M and its odd multiples, exponent), IT =
+// ceil(27 / C_RADIX_BITS) iteration clocks of a restoring recurrence (fp_div_step:
+// C_RADIX_BITS quotient bits per clock from 2^C_RADIX_BITS - 1 subtractions in
+// parallel, one carry chain per clock at every radix) giving the quotient to NQ = 27
+// or 28 bits (integer bit, 23 fraction bits, up to 2 more for a subnormal result, the
+// guard bit) and the remainder (sticky), then one clock to round and pack (C_LATENCY
+// = IT + 2) or two (IT + 3: a register between the rounding decision and the
+// increment).
 //   C_RADIX_BITS  iterations  C_LATENCY  operations accepted
 //        1            27        29, 30    one every 28 clocks
 //        2            14        16, 17    one every 15 clocks
@@ -59,7 +59,12 @@ module fp32_recip #(
     // ---------------------------------------------------------------- parameters
     localparam integer K  = C_RADIX_BITS;
     localparam integer IT = (K >= 1) ? (27 + K - 1) / K : 27;
-    localparam integer NQ = IT * K;
+    localparam integer QW = IT * K;
+    // K = 4 starts from 1.0 instead of 2.0 (see the recurrence): one bit of QW unused
+    localparam integer HALF = (K == 4) ? 1 : 0;
+    localparam integer NQ = QW - HALF;
+    localparam integer NO = 1 << (K - 1);       // odd multiples of m: 1, 3, .. 2^K - 1
+    localparam integer MW = 24 + K;             // their width (k * m < 2^(24 + K))
     localparam integer CW = $clog2(IT + 1);
     localparam [CW-1:0] LAST = IT[CW-1:0];
     localparam integer PACK_REG = (C_LATENCY == IT + 3) ? 1 : 0;
@@ -144,54 +149,54 @@ module fp32_recip #(
     end
 
     // ---------------------------------------------------------------- recurrence
-    // r: partial remainder, scaled like d_m (2.0 = 2^24), always < 2 * m
+    // r: partial remainder, scaled like d_m (2.0 = 2^24), always < 2 * m. Each clock is
+    // one fp_div_step: digit q = floor(2^(K-1) r / m) from the signs of 2^(K-1) r - k m
+    // (k = 1 .. 2^K - 1, one carry chain each, in parallel), r = 2 * (2^(K-1) r - q m).
+    // The odd multiples k m are registers: at acceptance m, 3m, 5m, 7m (one adder
+    // each); for K = 4, 9m .. 15m = 8m + m .. 8m + 7m (one adder each) a clock later,
+    // all ones (never chosen) meanwhile. So that the first digit needs no more than 7m,
+    // K = 4 starts from 1.0 (r = 2^23: Q = 1/M, first digit 4 .. 7, its top bit 0)
+    // and keeps one quotient bit more; K = 1, 2 start from 2.0.
     reg  [24:0]   r_q;
-    reg  [23:0]   m_q;
-    reg  [NQ-1:0] q_q;          // quotient bits, the first (integer bit) on top
+    reg  [QW-1:0] q_q;          // quotient bits, the first on top
     reg           s_q;
     reg  [9:0]    b_q;
     reg           exact_q;
     reg  [2:0]    cls_q;        // 0 finite, 1 NaN, 2 sNaN, 3 Inf, 4 zero, 5 huge
+    reg  [NO*MW-1:0] mo_q, mo_d;    // odd multiples (2j + 1) m at [j * MW +: MW]
 
     wire [24:0]   r_n;
     wire [K-1:0]  qb_n;
-    reg  [25:0]   m3_q;         // 3 * m (the radix-4 digit selection)
+    wire [MW-1:0] dm = {{K{1'b0}}, d_m};
+    wire [MW-1:0] m8 = mo_q[0 +: MW] << 3;
 
-    // radix 2 (C_RADIX_BITS = 1): r >= m ? (bit 1, r - m) : (bit 0, r); then r doubles.
-    // radix 4 (two bits, the same two steps): digit q = floor(2r / m) in 0..3 from the
-    // signs of 2r - k * m (k = 1, 2, 3), r = 2 * (2r - q * m). r < 2m and the kept value
-    // is < m < 2^24 (M = 1 starts at r = 2m, but its quotient is not used: exact).
-    genvar j;
-    generate
-        if (K == 1) begin : g_radix2
-            wire [25:0] diff = {1'b0, r_q} - {2'b00, m_q};
-            assign qb_n = !diff[25];
-            assign r_n  = {(diff[25] ? r_q[23:0] : diff[23:0]), 1'b0};
-            wire unused_m3 = ^{m3_q, diff[24]};
-        end else begin : g_radix4
-            wire [24:0] r [0:K/2];
-            assign r[0] = r_q;
-            for (j = 0; j < K / 2; j = j + 1) begin : g_digit
-                wire [26:0] r2 = {1'b0, r[j], 1'b0};
-                wire [26:0] t1 = r2 - {3'b000, m_q};
-                wire [26:0] t2 = r2 - {2'b00, m_q, 1'b0};
-                wire [26:0] t3 = r2 - {1'b0, m3_q};
-                wire [23:0] kept = !t3[26] ? t3[23:0] : !t2[26] ? t2[23:0] :
-                                   !t1[26] ? t1[23:0] : r2[23:0];
-                assign qb_n[K-1-2*j -: 2] = !t3[26] ? 2'd3 : !t2[26] ? 2'd2 :
-                                            !t1[26] ? 2'd1 : 2'd0;
-                assign r[j+1] = {kept, 1'b0};
-                wire unused_t = ^{t1[25:24], t2[25:24], t3[25:24], r2[26:24]};
+    always @* begin : multiples
+        integer j;
+        mo_d = mo_q;
+        if (accept) begin
+            mo_d[0 +: MW] = dm;
+            for (j = 1; j < NO; j = j + 1) begin
+                case (j)
+                    1:       mo_d[j * MW +: MW] = dm + (dm << 1);
+                    2:       mo_d[j * MW +: MW] = dm + (dm << 2);
+                    3:       mo_d[j * MW +: MW] = (dm << 3) - dm;
+                    default: mo_d[j * MW +: MW] = {MW{1'b1}};
+                endcase
             end
-            assign r_n = r[K/2];
+        end else begin
+            for (j = 4; j < NO; j = j + 1) begin
+                mo_d[j * MW +: MW] = m8 + mo_q[(j - 4) * MW +: MW];
+            end
         end
-    endgenerate
+    end
+
+    fp_div_step #(.C_RADIX_BITS(K), .C_DIV_WIDTH(24)) u_step (
+        .in_r(r_q), .in_odd(mo_q), .out_digit(qb_n), .out_r(r_n));
 
     always @(posedge clk) begin
+        mo_q <= mo_d;
         if (accept) begin
-            r_q     <= 25'h100_0000;                // 2.0
-            m_q     <= d_m;
-            m3_q    <= {2'b00, d_m} + {1'b0, d_m, 1'b0};
+            r_q     <= (HALF != 0) ? 25'h080_0000 : 25'h100_0000;     // 1.0 or 2.0
             s_q     <= x_s;
             b_q     <= d_b;
             exact_q <= d_exact;
@@ -201,12 +206,16 @@ module fp32_recip #(
                        x_huge ? 3'd5 : 3'd0;
         end else if (busy_q) begin
             r_q <= r_n;
-            q_q <= {q_q[NQ-K-1:0], qb_n};
+            q_q <= {q_q[QW-K-1:0], qb_n};
         end
     end
 
+    // the NQ quotient bits used (K = 4: the top bit of the first digit is 0)
+    wire [NQ-1:0] q_w = q_q[NQ-1:0];
+    wire          unused_q = q_q[QW-1];
+
     // ---------------------------------------------------------------- round and pack
-    // decision: quotient bit k after the integer bit is q_q[NQ-1-k]
+    // decision: quotient bit k after the integer bit is q_w[NQ-1-k]
     wire        sticky_r = (r_q != 25'd0);
     reg  [30:0] pre;            // {exponent, fraction} before rounding
     reg         guard;
@@ -219,25 +228,25 @@ module fp32_recip #(
 
     always @* begin
         // normal result: fraction f1..f23, guard f24
-        pre    = {b_q[7:0], q_q[NQ-2 -: 23]};
-        guard  = q_q[NQ-25];
-        sticky = (|q_q[NQ-26:0]) || sticky_r;
+        pre    = {b_q[7:0], q_w[NQ-2 -: 23]};
+        guard  = q_w[NQ-25];
+        sticky = (|q_w[NQ-26:0]) || sticky_r;
         if (b_q == 10'd0) begin
             // (2/M) * 2^-127: fraction q0 f1..f22, guard f23
-            pre    = {8'd0, q_q[NQ-1 -: 23]};
-            guard  = q_q[NQ-24];
-            sticky = (|q_q[NQ-25:0]) || sticky_r;
+            pre    = {8'd0, q_w[NQ-1 -: 23]};
+            guard  = q_w[NQ-24];
+            sticky = (|q_w[NQ-25:0]) || sticky_r;
         end else if (b_q[9]) begin
             // (2/M) * 2^-128: fraction 0 q0 f1..f21, guard f22
-            pre    = {9'd0, q_q[NQ-1 -: 22]};
-            guard  = q_q[NQ-23];
-            sticky = (|q_q[NQ-24:0]) || sticky_r;
+            pre    = {9'd0, q_w[NQ-1 -: 22]};
+            guard  = q_w[NQ-23];
+            sticky = (|q_w[NQ-24:0]) || sticky_r;
         end
         // tiny after rounding: below 2^-126 even if the exponent were unbounded, i.e.
         // not (2/M) * 2^-127 rounding up to 2^-126 at 24 bits
         tiny = (b_q == 10'd0 || b_q[9]) && (guard || sticky) &&
-               !(b_q == 10'd0 && (&q_q[NQ-2 -: 23]) && q_q[NQ-25] &&
-                 ((|q_q[NQ-26:0]) || sticky_r || q_q[NQ-24]));
+               !(b_q == 10'd0 && (&q_w[NQ-2 -: 23]) && q_w[NQ-25] &&
+                 ((|q_w[NQ-26:0]) || sticky_r || q_w[NQ-24]));
         // M = 1: 1/x = 2^(-E) exactly, biased exponent b + 1
         ov     = exact_q;
         ov_res = (b_q == 10'd254) ? {s_q, 8'hFF, 23'd0} :
