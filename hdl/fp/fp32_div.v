@@ -172,8 +172,10 @@ module fp32_div #(
     reg  [4:0]  pre_lz_b_q;
     reg  [27*NA-1:0] pre_bo_q;
 
+    // the operand registers load in every idle clock (an acceptance's among them):
+    // their enable is busy_q, not in_valid
     always @(posedge clk) begin
-        if (accept) begin
+        if (!busy_q) begin
             pre_a_q    <= in_a;
             pre_b_q    <= in_b;
             pre_lz_a_q <= in_lz_a;
@@ -187,7 +189,7 @@ module fp32_div #(
     wire [4:0]  lz_a = (PRE != 0) ? pre_lz_a_q : in_lz_a;
     wire [4:0]  lz_b = (PRE != 0) ? pre_lz_b_q : in_lz_b;
     wire [27*NA-1:0] bo = (PRE != 0) ? pre_bo_q : in_bo;
-    wire        load = (PRE != 0) ? load_q : accept;
+    wire        load = (PRE != 0) ? load_q : !busy_q;
 
     // ---------------------------------------------------------------- unpack
     wire               a_sign, a_zero, a_inf, a_nan, a_snan;

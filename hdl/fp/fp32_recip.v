@@ -173,7 +173,7 @@ module fp32_recip #(
     always @* begin : multiples
         integer j;
         mo_d = mo_q;
-        if (accept) begin
+        if (!busy_q) begin
             mo_d[0 +: MW] = dm;
             for (j = 1; j < NO; j = j + 1) begin
                 case (j)
@@ -193,9 +193,12 @@ module fp32_recip #(
     fp_div_step #(.C_RADIX_BITS(K), .C_DIV_WIDTH(24)) u_step (
         .in_r(r_q), .in_odd(mo_q), .out_digit(qb_n), .out_r(r_n));
 
+    // the operand registers load in every idle clock (the clock of an acceptance among
+    // them; in the others nothing reads them but the rounding, whose inputs are taken
+    // at the same edge): their enable is busy_q, not in_valid
     always @(posedge clk) begin
         mo_q <= mo_d;
-        if (accept) begin
+        if (!busy_q) begin
             r_q     <= (HALF != 0) ? 25'h080_0000 : 25'h100_0000;     // 1.0 or 2.0
             s_q     <= x_s;
             b_q     <= d_b;

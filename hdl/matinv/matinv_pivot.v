@@ -350,9 +350,37 @@ module matinv_pivot #(
             assign score_step  = 3'd0;
             assign score_a     = 32'd0;
             assign score_b     = 32'd0;
-            assign pv_set      = (in_word && in_row == 3'd0 && in_col == 3'd0) || wb_pivot;
-            assign pv_set_step = wb_pivot ? wb_next : 3'd0;
-            assign pv_set_val  = wb_pivot ? wb_colv_val : in_data;
+            wire        pv_now  = (in_word && in_row == 3'd0 && in_col == 3'd0) || wb_pivot;
+            wire [2:0]  pv_step = wb_pivot ? wb_next : 3'd0;
+            wire [31:0] pv_val  = wb_pivot ? wb_colv_val : in_data;
+
+            if (C_LANES >= 2) begin : g_pv_reg
+                // 2+ lanes (the divider takes a pivot in the clock it is offered): the
+                // pivot leaves a register, so that the write-back's lane selection is
+                // not in front of the divider's multiples; one made in the clock before
+                // a frame start is the old frame's and is dropped
+                reg        pv_q;
+                reg [2:0]  pv_step_q;
+                reg [31:0] pv_val_q;
+
+                always @(posedge clk) begin
+                    if (rst) begin
+                        pv_q <= 1'b0;
+                    end else begin
+                        pv_q <= pv_now;
+                    end
+                    pv_step_q <= pv_step;
+                    pv_val_q  <= pv_val;
+                end
+
+                assign pv_set      = pv_q && !kill;
+                assign pv_set_step = pv_step_q;
+                assign pv_set_val  = pv_val_q;
+            end else begin : g_pv_now
+                assign pv_set      = pv_now;
+                assign pv_set_step = pv_step;
+                assign pv_set_val  = pv_val;
+            end
 
             wire unused = ^{clk, rst, kill, rows, ro_active, mo_valid, mo_score, mo_pos,
                             mo_res, q_taken, q_valid, q_res_row, div_res};
