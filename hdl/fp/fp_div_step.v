@@ -3,8 +3,8 @@
 // between the remainder register and its next value whatever the radix: the 2^K - 1
 // candidates 2^(K-1) r - k d (k = 1 .. 2^K - 1) are formed in parallel from multiples
 // of d that the caller keeps in registers, the digit q is the largest k whose candidate
-// is not negative (a thermometer of the signs, made one-hot), and the next remainder
-// is that candidate doubled. The quotient bits are those of K radix-2 steps (the same
+// is not negative (the signs are a thermometer: a tree of 2:1 multiplexers on them
+// picks it), and the next remainder is that candidate doubled. The quotient bits are those of K radix-2 steps (the same
 // restoring division, K bits at a time), so every radix gives the same quotient.
 //
 // Interface (combinational): in_r = r < 2d, in_odd = the odd multiples k d (k = 1, 3,
@@ -73,32 +73,46 @@ module fp_div_step #(
     endgenerate
 
     // ---------------------------------------------------------------- selection
-    // nn[k]: candidate k is not negative (nn[0] = 1, nn[NK + 1] = 0); the signs fall as
-    // k grows, so hot = nn & ~(nn >> 1) marks the digit
-    reg [NK+1:0] nn;
-    reg [NK:0]   hot;
-    reg [W-1:0]  kept;
-    reg [K-1:0]  digit;
+    // nn[k]: candidate k is not negative (nn[0] = 1); the signs fall as k grows (a
+    // thermometer), so the chosen candidate is found by a tree of 2:1 multiplexers, each
+    // on the sign at the middle of its range: level l, node i covers k = i 2^l ..
+    // (i + 1) 2^l - 1 and takes its upper half if nn[(2i + 1) 2^(l-1)]. The digit is
+    // the thermometer's count, from its one-hot edge (not on the remainder's path).
+    reg [NK:0]          nn;
+    reg [NK+1:0]        nx;
+    reg [NK:0]          hot;
+    reg [(NK+1)*W-1:0]  tree;
+    reg [K-1:0]         digit;
 
     always @* begin : select
-        integer i;
-        nn    = {(NK + 2){1'b0}};
-        nn[0] = 1'b1;
+        integer i, l;
+        nn    = {(NK + 1){1'b1}};
         for (i = 1; i <= NK; i = i + 1) begin
             nn[i] = !cand[i * CW - 1];
         end
-        hot   = nn[NK:0] & ~nn[NK+1:1];
-        // the chosen candidate is < d < 2^W
-        kept  = {W{hot[0]}} & dd[W-1:0];
+        // level 0: the candidates (k = 0: 2^(K-1) r itself); the chosen one is < d < 2^W
+        tree = {((NK + 1) * W){1'b0}};
+        tree[0 +: W] = dd[W-1:0];
+        for (i = 1; i <= NK; i = i + 1) begin
+            tree[i * W +: W] = cand[(i - 1) * CW +: W];
+        end
+        // levels 1 .. K in place: node i of level l at tree[i * W +: W]
+        for (l = 1; l <= K; l = l + 1) begin
+            for (i = 0; i < ((NK + 1) >> l); i = i + 1) begin
+                tree[i * W +: W] = nn[(2 * i + 1) << (l - 1)] ? tree[(2 * i + 1) * W +: W] :
+                                                                tree[(2 * i) * W +: W];
+            end
+        end
+        nx    = {1'b0, nn};
+        hot   = nx[NK:0] & ~nx[NK+1:1];
         digit = {K{1'b0}};
         for (i = 1; i <= NK; i = i + 1) begin
-            kept  = kept | ({W{hot[i]}} & cand[(i - 1) * CW +: W]);
             digit = digit | ({K{hot[i]}} & i[K-1:0]);
         end
     end
 
     assign out_digit = digit;
-    assign out_r     = {kept, 1'b0};
+    assign out_r     = {tree[0 +: W], 1'b0};
 
     // the candidates' bits above W (their value is < 2^W once chosen) and dd's top
     wire unused = ^{cand, dd[CW-1:W]};
