@@ -11,7 +11,8 @@
 // as a candidate), the scoreboard (rows), products leaving lane 0's multiplier (mo_*),
 // the divider's q traffic (q_*), and ro_active: scores issue between row ops only. Out:
 // ptr and colmap (3 bits per entry; the identity without pivoting), the scores issued
-// (score_*), the q requests (q_want, q_row, q_x) and the pivots (pv_set_*).
+// (score_*), the q requests (q_want, q_row, q_x) and the pivots (pv_set_*; without
+// pivoting and with 2+ lanes from registers, a clock after the word that makes them).
 //
 // Parameters: C_PIVOT (0 or 1), C_LANES (1, 2, 3, 6: to find column c+1 in a group).
 
