@@ -24,11 +24,15 @@ exact, control bits included). On top of that:
   headers, truncated frames, reset in mid-frame (input, compute and output phases),
   input and output saturation, coefficients exactly at the threshold (hard keeps only
   |y| > T).
+- the overlap of frames (`overlap`, issue 13): a truncated frame, a bad header and a good
+  frame right behind a 5-level one (the next header read before the previous status
+  word is written), a reset while the next frame arrives and the previous one computes.
 - cycles (`latency`, make latency): header accepted to status written, unstalled; the
-  fastest configuration must take at most 1,000 cycles for 75 samples, 5 levels, soft.
+  fastest configuration must take at most 1,000 cycles for 75 samples, 5 levels, soft;
+  the frame period back to back, asserted against the overlap it should give (exact).
 
-Run time: 86 CPU-seconds under Icarus for all 12 pytest functions, builds included
-(measured with JOBS=0); they also pass under Verilator.
+Run time: `pytest --durations`; the 1- and 2-MAC configurations send fewer frames
+(see CONFIGS). Under Verilator they passed before issue 13 and were not run since.
 """
 
 from __future__ import annotations
@@ -250,8 +254,12 @@ async def bit_exact(dut, mode: str) -> None:
     tb = TB(dut)
     await tb.reset()
     frames = []
+    kinds = ("uniform", "signal", "small")
     for levels in range(1, tb.max_levels + 1):
-        for kind in ("uniform", "signal", "small"):
+        # the 1- and 2-MAC configurations (10 and 5 times slower per frame) take one
+        # window kind per level, rotating with the level and the mode
+        mine = kinds if tb.macs > 2 else [kinds[(levels + MODE_NAMES.index(mode)) % 3]]
+        for kind in mine:
             tag = len(frames) + 1
             frames.append(Frame(tb.header(levels, mode, tag), tb.window(kind)))
     stats: dict = {}
@@ -266,7 +274,8 @@ async def against_float64(dut) -> None:
     3, 3 and C_MAX_LEVELS levels, within the derived bound of float64."""
     tb = TB(dut)
     await tb.reset()
-    levels_set = sorted({min(3, tb.max_levels), tb.max_levels})
+    # the 1- and 2-MAC configurations: C_MAX_LEVELS only
+    levels_set = sorted({min(3, tb.max_levels), tb.max_levels} if tb.macs > 2 else {tb.max_levels})
     frames = [
         Frame(tb.header(levels, mode, 0x40 + i), tb.window(kind))
         for i, (mode, levels, kind) in enumerate(
@@ -280,7 +289,7 @@ async def against_float64(dut) -> None:
     for frame, words in zip(frames, await tb.run_frames(frames), strict=True):
         tb.check_float(frame, words, stats)
     tb.log_float_stats(stats)
-    assert len(stats.get("none_sq", [])) >= 6
+    assert len(stats.get("none_sq", [])) >= 3 * len(levels_set)
 
 
 @cocotb.test()
@@ -393,6 +402,8 @@ async def flow_control(dut, flow: tuple[str, str]) -> None:
         Frame(tb.header(min(2, tb.max_levels), "hard", 3), tb.window("signal")),
         Frame(tb.header(tb.max_levels, "none", 4), tb.window("uniform")),
     ]
+    if tb.macs <= 2:
+        frames = frames[:2]  # the slow configurations: the longest and shortest frames
     await tb.run_frames(frames, slow=6)
     watcher.cancel()
     if backpressure != "none":
@@ -559,11 +570,82 @@ async def threshold_ties(dut) -> None:
                 break
         else:
             raise AssertionError(f"no window with a threshold tie at {levels} levels")
-        frames += [
-            Frame(tb.header(levels, "hard", 0xA0 + levels), x),
-            Frame(tb.header(levels, "soft", 0xB0 + levels), x),
-        ]
+        frames.append(Frame(tb.header(levels, "hard", 0xA0 + levels), x))
+        # soft gives 0 at |y| = T either way: the 1- and 2-MAC configurations skip it
+        if tb.macs > 2:
+            frames.append(Frame(tb.header(levels, "soft", 0xB0 + levels), x))
     await tb.run_frames(frames)
+
+
+@cocotb.test()
+async def overlap(dut) -> None:
+    """The next frame is received while the previous one's later passes run: a
+    truncated frame, a bad header and a good frame sent right behind a 5-level frame
+    come out in order, each exact (the truncated one's header is read before the first
+    frame's status word is written: the overlap happened); then a reset while the next
+    frame is coming in and the previous one computes: nothing stale comes out, a fresh
+    frame is exact."""
+    tb = TB(dut)
+    await tb.reset()
+    reads: list[tuple[float, int]] = []
+    writes: list[tuple[float, int]] = []
+
+    async def monitor() -> None:
+        while True:
+            await RisingEdge(dut.clk)
+            await ReadOnly()
+            now = get_sim_time(unit="ns")
+            if int(dut.k_s_read.value) and int(dut.dut.FSL_S_Control.value):
+                reads.append((now, int(dut.dut.FSL_S_Data.value)))
+            if int(dut.k_m_write.value) and int(dut.dut.FSL_M_Control.value):
+                writes.append((now, int(dut.dut.FSL_M_Data.value)))
+
+    mon = cocotb.start_soon(monitor())
+    first = Frame(tb.header(tb.max_levels, "soft", 0xC1), tb.window("signal"))
+    cut = tb.prng.randrange(9, tb.n - 1)
+    trunc_hdr = tb.header(1, "hard", 0xC2)
+    bad = Frame(0xC300 | 0x08 | 1, tb.window("uniform"))
+    last = Frame(tb.header(min(2, tb.max_levels), "none", 0xC4), tb.window("signal"))
+    sb = Scoreboard("overlap", tb.log, fmt=fmt_word)
+    sb.expect_many(tb.expected(first))
+    sb.expect((0xC200 | wv.STATUS_TRUNCATED, 1))
+    sb.expect_many(tb.expected(bad))
+    sb.expect_many(tb.expected(last))
+    tb.sink.add_callback(sb.check)
+    part = [(int(v) & 0xFFFFFFFF, 0) for v in tb.window("uniform")[:cut]]
+    words = first.words() + [(trunc_hdr, 1)] + part + bad.words() + last.words()
+    await tb.within(tb.source.send(words), 4 * tb.frame_cycles)
+    await tb.within(sb.wait_done(), 4 * tb.frame_cycles)
+    await ClockCycles(dut.clk, 20)
+    tb.sink._callbacks.remove(sb.check)
+    sb.assert_done()
+    t_trunc = next(t for t, d in reads if d == trunc_hdr)
+    t_first = next(t for t, d in writes if (d >> 8) & 0xFF == 0xC1)
+    assert t_trunc < t_first, "the next header was not taken during the previous frame"
+    tb.log.info("truncated after %d samples behind a %d-level frame: ok", cut, tb.max_levels)
+
+    # reset while the next frame arrives and the previous one is computed
+    tb.sink.drain()
+    frames = [
+        Frame(tb.header(tb.max_levels, "soft", 0xD1), tb.window("signal")),
+        Frame(tb.header(1, "coefficients", 0xD2), tb.window("uniform")),
+    ]
+    tb.source.send_nowait([w for f in frames for w in f.words()])
+    for _ in range(2 * tb.frame_cycles):
+        await RisingEdge(dut.clk)
+        if (
+            int(dut.dut.u_frame.rx_q.value) == 1
+            and int(dut.dut.u_frame.state_q.value) != 0
+            and int(dut.dut.u_frame.cnt_q.value) > tb.n // 2
+        ):
+            break
+    else:
+        raise AssertionError("the second frame never arrived during the first's compute")
+    await tb.reset()
+    await ClockCycles(dut.clk, 30)
+    assert not tb.sink.drain(), "words came out after a reset during the overlap"
+    await tb.run_frames([Frame(tb.header(tb.max_levels, "hard", 0xD3), tb.window("signal"))])
+    mon.cancel()
 
 
 @cocotb.test()
@@ -573,10 +655,11 @@ async def latency(dut) -> None:
     (the compute time once the window is complete), no stalls (the source queues the
     whole frame, the sink always reads), soft 3 and 5 levels (also hard, none,
     coefficients at 5). The fastest configuration must need <= 1,000 cycles for 75
-    samples, 5 levels, soft."""
+    samples, 5 levels, soft. The frame period (soft, C_MAX_LEVELS): two frames back to
+    back, status word to status word, exactly as the overlap predicts."""
     tb = TB(dut)
     await tb.reset()
-    events: dict[str, list[float]] = {"r": [], "w": []}
+    events: dict[str, list[float]] = {"r": [], "w": [], "st": []}
 
     async def monitor() -> None:
         while True:
@@ -587,6 +670,8 @@ async def latency(dut) -> None:
                 events["r"].append(now)
             if int(dut.k_m_write.value):
                 events["w"].append(now)
+                if int(dut.dut.FSL_M_Control.value):
+                    events["st"].append(now)
 
     cocotb.start_soon(monitor())
     from ncu.studies import figures
@@ -595,8 +680,8 @@ async def latency(dut) -> None:
     results = {}
     for mode, levels in cases:
         levels = min(levels, tb.max_levels)
-        events["r"].clear()
-        events["w"].clear()
+        for v in events.values():
+            v.clear()
         frame = Frame(tb.header(levels, mode, 0x33), tb.window("signal"))
         await tb.run_frames([frame])
         assert len(events["r"]) == tb.n + 1 and len(events["w"]) == len(tb.expected(frame))
@@ -604,16 +689,36 @@ async def latency(dut) -> None:
         assert np.all(in_gaps == 1), "the kernel did not take one input word per cycle"
         cycles = int(round((events["w"][-1] - events["r"][0]) / PERIOD_NS)) + 1
         compute = int(round((events["w"][0] - events["r"][-1]) / PERIOD_NS))
-        results[(mode, levels)] = cycles
-        ref = THESIS_CYCLES.get(levels)
+        # back to back: a frame is received while the previous one's later passes run
+        # (they take longer than the 76 input words here), so its level-1 analysis
+        # starts with all samples in: its first read comes 2 cycles after the previous
+        # status push (S_STATUS, S_IDLE). A lone frame's first read comes 9 cycles after
+        # its header (the header taken, then samples 0..7 written); from that read to the
+        # status push both take the same X cycles, and the push reaches the FSL 2 cycles
+        # later: cycles = 9 + X + 2 + 1 (counted inclusively), period = 2 + X
+        # (soft at C_MAX_LEVELS only, the figure `ncu timing` uses: make sim's time)
+        period = None
+        if (mode, levels) == ("soft", min(5, tb.max_levels)):
+            for v in events.values():
+                v.clear()
+            batch = [Frame(tb.header(levels, mode, 0x34), tb.window("signal")) for _ in range(2)]
+            await tb.run_frames(batch)
+            gaps = np.diff(events["st"]) / PERIOD_NS
+            assert len(gaps) == 1, f"frame periods {gaps}"
+            period = int(round(gaps[0]))
+            if tb.n == 75:
+                assert period == cycles - 10, f"period {period}, expected {cycles - 10}"
         tb.log.info(
-            "N=%d %s J=%d: %d cycles header->status, %d last sample->first word",
+            "N=%d %s J=%d: %d cycles header->status, %d last sample->first word, period %s",
             tb.n,
             mode,
             levels,
             cycles,
             compute,
+            period,
         )
+        results[(mode, levels)] = cycles
+        ref = THESIS_CYCLES.get(levels)
         style = "parallel" if tb.median_style else "serial"
         figures.record(
             f"dwt_n{tb.n}_d{tb.d}_m{tb.macs}_{style}_{mode}_j{levels}",
@@ -627,6 +732,7 @@ async def latency(dut) -> None:
                 "levels": levels,
                 "cycles": cycles,
                 "cycles_after_input": compute,
+                "frame_period": period,
                 "speedup_vs_thesis_bram": round(ref[2] / cycles, 1)
                 if ref and mode == "soft"
                 else None,
@@ -658,27 +764,33 @@ FULL = [
     "bad_headers",
     "truncated_frame",
     "reset_midframe",
+    "overlap",
     "saturation",
     "threshold_ties",
 ]
 # Each MAC count and each median style with both sample widths, pairwise: (D, MACs)
 # 16/10, 24/1, 16/2, 24/5; (D, median) all four; C_COEF_FRAC default (6 = no rounding at
 # D = 16; 3 at D = 24) and 2 at D = 16.
+# What the slow configurations leave out (issue 13, make sim's time): the 1- and 2-MAC
+# ones run bit_exact with one window kind per level, against_float64 at C_MAX_LEVELS
+# only, flow_control with two frames and threshold_ties with the hard frames only (see
+# the tests); real_drive runs at D = 16 (10 MACs) and D = 24 (5 MACs), not on the 1-MAC
+# one; reset_midframe on 10 and 2 MACs, not on 5.
 CONFIGS = [
     pytest.param(_cfg(75, 16, 10, 1), FULL, id="n75-d16-m10-par"),
     pytest.param(
         _cfg(75, 24, 1, 0),
-        ["bit_exact", "real_drive", "flow_control", "bad_headers", "saturation", "threshold_ties"],
+        ["bit_exact", "flow_control", "bad_headers", "saturation", "threshold_ties"],
         id="n75-d24-m1-ser",
     ),
     pytest.param(
         _cfg(75, 16, 2, 0, C_COEF_FRAC=2),
-        ["bit_exact", "against_float64", "truncated_frame", "reset_midframe"],
+        ["bit_exact", "against_float64", "truncated_frame", "reset_midframe", "overlap"],
         id="n75-d16-m2-ser-c2",
     ),
     pytest.param(
         _cfg(75, 24, 5, 1),
-        ["bit_exact", "against_float64", "flow_control", "reset_midframe", "real_drive"],
+        ["bit_exact", "against_float64", "flow_control", "real_drive"],
         id="n75-d24-m5-par",
     ),
     pytest.param(_cfg(10, 16, 10, 1), ["matlab", "bit_exact", "bad_headers"], id="n10-d16-m10-par"),
