@@ -4,17 +4,23 @@
 // area: `make area`.
 //
 // The top is the block diagram; the parts are in hdl/matinv/:
-//   matinv_frame_rx   FSL slave: input words to (row, column), frame start/restart
-//   matinv_banks      the matrix: two ping-pong memories of C_LANES banks (ram_sdp)
+//   matinv_frame_rx   FSL slave: input words to (row, column), frame start/restart;
+//                     with C_FRAME_BUFFERS = 2 through an input buffer (the next frame)
+//   matinv_banks      the matrix: two ping-pong memories of C_LANES banks (ram_sdp),
+//                     with C_FRAME_BUFFERS = 2 a third for the result being sent
 //   matinv_seq        the schedule: row ops in order, one group per clock; scoreboard
 //   matinv_lanes      the arithmetic: operand stage, C_LANES fp32_mul -> fp32_addsub
 //   matinv_pivinv     the divider (fp32_recip or fp32_div): q_r and 1/pivot per step
 //   matinv_pivot      the pivot of each step (diagonal, or scaled partial pivoting)
 //   matinv_status     sticky flags and the status word
 //   matinv_frame_tx   FSL master: the inverse row-major, then the status word
+//   matinv_handoff    C_FRAME_BUFFERS = 2: the frame being sent, apart from the
+//                     sequencer's, so that the next frame starts while it drains
 // A row op is issued (seq), its group read (banks), computed (lanes) and written back
 // (banks) C_MUL_LATENCY + C_ADD_LATENCY clocks after its read; the write-back advances
-// the scoreboard that the next step, the pivot search and the output wait on.
+// the scoreboard that the next step, the pivot search and the output wait on. With two
+// frame buffers the next frame is read while one computes, and starts once the last
+// row op is issued (docs/design.md §4.1): back to back, a frame per compute time.
 //
 // Interface: fsl_v20 slave (input frame) and master (output frame) on FSL_Clk; FSL_S_Clk
 // and FSL_M_Clk exist for EDK's asynchronous mode and are not used.
@@ -49,7 +55,11 @@ module matinv6x6 #(
     // register), 0: select the operands from the memory outputs
     parameter integer C_READ_REG = 1,
     // 1: register the operands in front of the multipliers, 0: multiply them as selected
-    parameter integer C_OPERAND_REG = 1
+    parameter integer C_OPERAND_REG = 1,
+    // 1: one frame at a time (the link waits for the status word); 2: an input buffer
+    // and an output memory, so that the next frame is read while one computes and
+    // starts while it drains and is sent (docs/design.md §4.1)
+    parameter integer C_FRAME_BUFFERS = 2
 ) (
     input  wire        FSL_Clk,
     input  wire        FSL_Rst,
@@ -93,6 +103,10 @@ module matinv6x6 #(
         if (C_READ_REG < 0 || C_READ_REG > 1 || C_OPERAND_REG < 0 || C_OPERAND_REG > 1) begin
             $display("matinv6x6: C_READ_REG = %0d, C_OPERAND_REG = %0d, must be 0 or 1",
                      C_READ_REG, C_OPERAND_REG);
+            $finish;
+        end
+        if (C_FRAME_BUFFERS != 1 && C_FRAME_BUFFERS != 2) begin
+            $display("matinv6x6: C_FRAME_BUFFERS = %0d, must be 1 or 2", C_FRAME_BUFFERS);
             $finish;
         end
     end
@@ -175,35 +189,53 @@ module matinv6x6 #(
     wire [2:0]  pivinv_for;
     wire        zero_pivot;
     wire [31:0] status;
+    // the frame being sent (two buffers: matinv_handoff; one: the sequencer's)
+    wire [32*C_LANES-1:0] rdo;
+    wire        tx_run;
+    wire [2:0]  tx_step;
+    wire [17:0] tx_rows;
+    wire [17:0] tx_ptr;
+    wire [17:0] tx_colmap;
+    wire [7:0]  tx_disc;
+    wire        out_free;
+    wire        tail;
+    wire        hold;
+    wire        tx_owns;
 
     // ---------------------------------------------------------------- FSL in
-    matinv_frame_rx u_rx (
+    matinv_frame_rx #(.C_FRAME_BUFFERS(C_FRAME_BUFFERS), .C_MEM_STYLE(C_MEM_STYLE)) u_rx (
         .clk(clk), .rst(rst),
         .s_exists(FSL_S_Exists), .s_control(FSL_S_Control), .s_data(FSL_S_Data),
         .s_read(FSL_S_Read),
         .in_start(kill), .in_word(in_word), .in_row(in_row), .in_col(in_col),
         .in_data(in_data),
-        .status_sent(status_sent), .frame_open(frame_open), .frame_run(frame_run),
-        .discards(discards));
+        .status_sent(status_sent), .eng_done(step == 3'd6), .tail(tail),
+        .frame_open(frame_open), .frame_run(frame_run), .discards(discards));
 
     // ---------------------------------------------------------------- the matrix
-    matinv_banks #(.C_LANES(C_LANES), .C_MEM_STYLE(C_MEM_STYLE)) u_banks (
+    matinv_banks #(
+        .C_LANES(C_LANES),
+        .C_MEM_STYLE(C_MEM_STYLE),
+        .C_FRAME_BUFFERS(C_FRAME_BUFFERS)
+    ) u_banks (
         .clk(clk),
         .in_word(in_word), .in_row(in_row), .in_col(in_col), .in_data(in_data),
         .wb_valid(wb_valid), .wb_phys(wb_phys), .wb_grp(wb_grp), .wb_step(wb_step),
         .wb_data(wb_data),
         .iss_phys(iss_phys), .iss_grp(iss_grp),
         .out_on(out_on), .out_phys(out_phys), .out_grp(out_grp),
-        .rd0(rd0), .rd1(rd1));
+        .rd0(rd0), .rd1(rd1), .rdo(rdo));
 
     // ---------------------------------------------------------------- the algorithm
     matinv_seq #(
         .C_LANES(C_LANES),
         .C_MUL_LATENCY(C_MUL_LATENCY),
         .C_BYPASS(BYPASS),
-        .C_OPERAND_REG(C_OPERAND_REG)
+        .C_OPERAND_REG(C_OPERAND_REG),
+        .C_FRAME_BUFFERS(C_FRAME_BUFFERS)
     ) u_seq (
-        .clk(clk), .rst(rst), .kill(kill), .frame_open(frame_open),
+        .clk(clk), .rst(rst), .kill(kill), .frame_open(frame_open && !hold),
+        .out_free(out_free),
         .score_issue(score_issue), .ro_start(ro_start), .ro_issue(ro_issue),
         .ro_active(ro_active), .iss_phys(iss_phys), .iss_grp(iss_grp),
         .iss_scale(iss_scale), .iss_last(iss_last), .step(step),
@@ -218,7 +250,7 @@ module matinv6x6 #(
         .in_word(in_word), .in_row(in_row), .in_col(in_col), .in_data(in_data),
         .wb_valid(wb_valid), .wb_phys(wb_phys), .wb_grp(wb_grp), .wb_step(wb_step),
         .wb_data(wb_data),
-        .rows(rows), .ro_active(ro_active),
+        .rows(rows), .ro_active(ro_active || hold),
         .score_issue(score_issue), .score_pos(score_pos), .score_step(score_step),
         .score_a(score_a), .score_b(score_b),
         .mo_valid(mo_valid), .mo_score(mo_score), .mo_pos(mo_pos), .mo_res(mo_res),
@@ -252,7 +284,7 @@ module matinv6x6 #(
         .C_READ_REG(C_READ_REG),
         .C_OPERAND_REG(C_OPERAND_REG)
     ) u_lanes (
-        .clk(clk), .rst(rst), .kill(kill),
+        .clk(clk), .rst(rst), .kill(kill && !tail),
         .ro_issue(ro_issue), .ro_start(ro_start), .iss_scale(iss_scale),
         .iss_last(iss_last), .iss_phys(iss_phys), .iss_grp(iss_grp), .step(step),
         .score_issue(score_issue), .score_pos(score_pos), .score_step(score_step),
@@ -266,19 +298,47 @@ module matinv6x6 #(
         .wb_last(wb_last), .wb_data(wb_data), .add_flags(add_flags));
 
     // ---------------------------------------------------------------- flags, FSL out
-    matinv_status #(.C_LANES(C_LANES)) u_status (
+    matinv_status #(.C_LANES(C_LANES), .C_FRAME_BUFFERS(C_FRAME_BUFFERS)) u_status (
         .clk(clk), .rst(rst), .kill(kill),
         .in_word(in_word), .in_data(in_data), .zero_pivot(zero_pivot),
         .res_valid(res_valid), .res_flags(res_flags),
         .mo_valid(mo_valid), .mo_score(mo_score), .mul_flags(mul_flags),
         .wb_valid(wb_valid), .add_flags(add_flags),
-        .discards(discards), .status(status));
+        .discards(tx_disc), .tx_owns(tx_owns), .tail(tail), .status_sent(status_sent),
+        .status(status));
+
+    generate
+        if (C_FRAME_BUFFERS == 2) begin : g_handoff
+            matinv_handoff u_handoff (
+                .clk(clk), .rst(rst), .kill(kill),
+                .step(step), .wb_valid(wb_valid), .wb_last(wb_last), .wb_step(wb_step),
+                .wb_phys(wb_phys), .ptr(ptr), .colmap(colmap), .disc(discards),
+                .status_sent(status_sent), .tx_run(tx_run), .tx_rows(tx_rows),
+                .tx_ptr(tx_ptr), .tx_colmap(tx_colmap), .tx_disc(tx_disc),
+                .out_free(out_free), .tail(tail), .hold(hold), .tx_owns(tx_owns));
+            // the transmitter sees its frame at the last step: memory reads are its own
+            assign tx_step = 3'd5;
+
+            wire unused_run = frame_run;
+        end else begin : g_direct
+            assign tx_run    = frame_run;
+            assign tx_step   = step;
+            assign tx_rows   = rows;
+            assign tx_ptr    = ptr;
+            assign tx_colmap = colmap;
+            assign tx_disc   = discards;
+            assign out_free  = 1'b1;
+            assign tail      = 1'b0;
+            assign hold      = 1'b0;
+            assign tx_owns   = 1'b0;
+        end
+    endgenerate
 
     matinv_frame_tx #(.C_LANES(C_LANES)) u_tx (
         .clk(clk), .rst(rst),
-        .frame_run(frame_run), .step(step), .rows(rows),
-        .out_on(out_on), .out_phys(out_phys), .out_grp(out_grp), .rd0(rd0),
-        .ptr(ptr), .colmap(colmap), .status(status),
+        .frame_run(tx_run), .step(tx_step), .rows(tx_rows),
+        .out_on(out_on), .out_phys(out_phys), .out_grp(out_grp), .rd0(rdo),
+        .ptr(tx_ptr), .colmap(tx_colmap), .status(status),
         .m_full(FSL_M_Full), .m_write(FSL_M_Write), .m_data(FSL_M_Data),
         .m_control(FSL_M_Control), .status_sent(status_sent));
 

@@ -51,6 +51,8 @@ module ncu_top #(
     parameter integer C_MATINV_READ_REG      = 1,
     // matinv6x6: register the multiplier operands (1) or not (0)
     parameter integer C_MATINV_OPERAND_REG   = 1,
+    // matinv6x6: frame buffers (1 one frame at a time, 2 overlapped frames)
+    parameter integer C_MATINV_FRAME_BUFFERS = 2,
     // dwt_db5_pipeline: samples per frame (10..1024)
     parameter integer C_DWT_WINDOW           = 75,
     // dwt_db5_pipeline: deepest decomposition (1..5)
@@ -181,7 +183,8 @@ module ncu_top #(
         .C_DIV_LATENCY    (C_MATINV_DIV_LATENCY),
         .C_MEM_STYLE      (C_MATINV_MEM_STYLE),
         .C_READ_REG       (C_MATINV_READ_REG),
-        .C_OPERAND_REG    (C_MATINV_OPERAND_REG)
+        .C_OPERAND_REG    (C_MATINV_OPERAND_REG),
+        .C_FRAME_BUFFERS  (C_MATINV_FRAME_BUFFERS)
     ) u_matinv (
         .FSL_Clk       (Clk),
         .FSL_Rst       (mi_rst),

@@ -44,7 +44,12 @@ from bfm.scoreboard import Scoreboard
 from ncu import fp32
 from ncu.fp32 import special_values
 from ncu.linalg import from_words, gauss_jordan_inv_status, to_words
-from ncu.studies.cores.matinv import FP_DEFAULT, STAGES_DEFAULT, STUDY_CONFIGS
+from ncu.studies.cores.matinv import (
+    BUFFERS_DEFAULT,
+    FP_DEFAULT,
+    STAGES_DEFAULT,
+    STUDY_CONFIGS,
+)
 
 PERIOD_NS = 10
 FRAMES = int(os.environ.get("MATINV_FRAMES", "12"))
@@ -503,17 +508,26 @@ async def truncated(dut) -> None:
 
 
 @cocotb.test()
-@cocotb.parametrize(phase=["input", "compute", "output"])
+@cocotb.parametrize(phase=["input", "compute", "queued", "output"])
 async def reset_midframe(dut, phase: str) -> None:
-    """Reset while a frame is being read, computed or sent: nothing of it comes out
-    afterwards, and the next frames are correct with no discards counted."""
+    """Reset while a frame is being read, computed or sent, or (queued) while one
+    computes and the next one has been read behind it (two frame buffers; one buffer:
+    it waits in the link): nothing of them comes out afterwards, and the next frames
+    are correct with no discards counted."""
     tb = TB(dut)
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
     await tb.reset()
     tb.sink.enabled = phase != "output"  # a full output link stalls the kernel
     a = innovation_covariance(rng)
     tb.source.send_nowait(frame_words(a))
-    if phase == "input":
+    if phase == "queued":
+        tb.source.send_nowait(frame_words(innovation_covariance(rng)))
+        # 72 words read unstalled take 72 clocks, far less than one frame's compute
+        await ClockCycles(dut.clk, 80)
+        assert tb.sink.count == 0
+        if harness.param("C_FRAME_BUFFERS") == 2:
+            assert tb.source.idle() and int(dut.k_s_exists.value) == 0, "not read"
+    elif phase == "input":
         await ClockCycles(dut.clk, int(rng.integers(3, 30)))
         assert not tb.source.idle()
     elif phase == "compute":
@@ -535,12 +549,101 @@ async def reset_midframe(dut, phase: str) -> None:
     tb.check_accuracy()
 
 
+@cocotb.test()
+async def overlap(dut) -> None:
+    """Back-to-back frames (docs/design.md §4.1, C_FRAME_BUFFERS): unstalled, and under
+    random input idle and output back-pressure, bit-exact with the model; the period
+    between status words is exact: with two buffers the compute time (frame start ->
+    last row op issued) + 1, the input and the output hidden (with this idle and
+    back-pressure they take less than a frame's compute), with one buffer the latency
+    + 1."""
+    tb = TB(dut)
+    rng = np.random.default_rng(cocotb.RANDOM_SEED)
+    buffers = harness.param("C_FRAME_BUFFERS")
+    await tb.reset()
+    one = await _frame_cycles(tb, innovation_covariance(rng))
+    expected = one["compute_cycles"] + 1 if buffers == 2 else one["cycles"] + 1
+    assert await _period(tb, rng, 6) == expected
+    tb.set_idle_generator(pauses["random30"](int(rng.integers(1 << 31))))
+    tb.set_backpressure_generator(pauses["every4"](int(rng.integers(1 << 31))))
+    period, starts = await _periods(tb, rng, 6)
+    tb.log.info(
+        "%s; under idle / back-pressure: %.1f clocks per status word, frame starts %s clocks apart",
+        one,
+        period,
+        sorted(starts),
+    )
+    if buffers == 2:
+        # the computation never waits for the input or the output
+        assert starts == {expected}, f"frame starts {sorted(starts)} apart, not {expected}"
+        assert abs(period - expected) < 1.0
+    else:
+        assert min(starts) >= expected and max(starts) > expected, "idle / back-pressure"
+
+
+@cocotb.test()
+async def overlap_restart(dut) -> None:
+    """A truncated frame arriving while the previous frame computes (two buffers: it is
+    read into the input buffer behind it) does not disturb that frame (its status
+    counts no discard) and is counted in the next frame's status; the same order of
+    words gives the same output with one buffer."""
+    tb = TB(dut)
+    rng = np.random.default_rng(cocotb.RANDOM_SEED)
+    await tb.reset()
+    for cut in (1, 20, 35):
+        tb.new_scoreboard()
+        tb.sink.clear()
+        tb.send_frame("general_dd", general(rng, dominant=True))
+        tb.source.send_nowait(frame_words(general(rng, dominant=True))[:cut])
+        tb.send_frame("general_dd", general(rng, dominant=True), discards=1)
+        if harness.param("C_FRAME_BUFFERS") == 2:
+            await tb.within(tb.source.wait_idle(), FRAME_BOUND)
+            await ClockCycles(dut.clk, 80)
+            # every word is in the kernel and the first frame is still computing
+            assert int(dut.k_s_exists.value) == 0 and tb.sink.count == 0
+        await tb.finish(2)
+        assert [st for _, st in tb.received_frames()] == [0, 0x100]
+
+
+async def _period(tb: TB, rng: np.random.Generator, n: int) -> float:
+    """Queue n innovation covariances at once; the mean clocks between status words
+    (bit-exact against the model, checked by the scoreboard)."""
+    period, _ = await _periods(tb, rng, n)
+    return period
+
+
+async def _periods(tb: TB, rng: np.random.Generator, n: int) -> tuple[float, set[int]]:
+    """As _period, and the set of clocks between the kernel's frame starts."""
+    dut = tb.dut
+    starts: list[int] = []
+
+    async def probe() -> None:
+        while True:
+            await RisingEdge(dut.clk)
+            await ReadOnly()
+            if int(dut.u_kernel.kill.value):
+                starts.append(int(get_sim_time(unit="ns") // PERIOD_NS))
+
+    task = cocotb.start_soon(probe())
+    tb.new_scoreboard()
+    tb.sink.clear()
+    for _ in range(n):
+        tb.send_frame("innovation", innovation_covariance(rng))
+    await tb.finish(n)
+    task.cancel()
+    status = [w.time_ns for w in tb.sink.received if w.control]
+    assert len(status) == n and len(starts) == n
+    return (status[-1] - status[0]) / PERIOD_NS / (n - 1), set(np.diff(starts).tolist())
+
+
 async def _frame_cycles(tb: TB, a: np.ndarray) -> dict[str, int]:
     """Send one frame unstalled into an idle kernel; exact cycle counts from the
     kernel-side handshakes (edges at which FSL_S_Read / FSL_M_Write were high)."""
     dut = tb.dut
     reads: list[int] = []
     writes: list[int] = []
+    starts: list[int] = []  # the kernel's frame start (kill)
+    issued: list[int] = []  # clocks at which every row op of the frame has been issued
 
     async def probe() -> None:
         while len(writes) < 37:
@@ -551,14 +654,22 @@ async def _frame_cycles(tb: TB, a: np.ndarray) -> dict[str, int]:
                 reads.append(t)
             if int(dut.k_m_write.value) and not int(dut.k_m_full.value):
                 writes.append(t)
+            if int(dut.u_kernel.kill.value):
+                starts.append(t)
+            if starts and not issued and int(dut.u_kernel.step.value) == 6:
+                issued.append(t)
 
     task = cocotb.start_soon(probe())
     tb.send_frame("latency", a)
     await tb.within(task, FRAME_BOUND)
     await tb.finish(1)
-    assert len(reads) == 36
+    assert len(reads) == 36 and len(starts) == 1 and len(issued) == 1
     return {
         "cycles": writes[-1] - reads[0],
+        # frame start -> every row op issued: with two frame buffers the next frame
+        # starts the clock after (its start is registered), so back to back the period
+        # is this + 1
+        "compute_cycles": issued[0] - starts[0],
         "input_cycles": reads[-1] - reads[0] + 1,
         "first_out_after_last_in": writes[0] - reads[-1],
         "output_cycles": writes[-1] - writes[0] + 1,
@@ -580,14 +691,12 @@ async def latency(dut) -> None:
     assert one["input_cycles"] == 36, "input stalled although nothing else was running"
     assert one["output_cycles"] == 37, "output not one word per clock"
     # throughput: 8 frames queued at once
-    tb.new_scoreboard()
-    tb.sink.clear()
-    n = 8
-    for _ in range(n):
-        tb.send_frame("innovation", innovation_covariance(rng))
-    await tb.finish(n)
-    status = [w.time_ns for w in tb.sink.received if w.control]
-    period = (status[-1] - status[0]) / PERIOD_NS / (n - 1)
+    period = await _period(tb, rng, 8)
+    buffers = harness.param("C_FRAME_BUFFERS")
+    # one buffer: the next frame is read after the status word; two: it starts when the
+    # previous one has issued its last row op (the input and the output overlap)
+    expected = one["cycles"] + 1 if buffers == 1 else one["compute_cycles"] + 1
+    assert period == expected, f"frame period {period}, expected {expected}"
     cfg = {
         k: harness.param(k)
         for k in (
@@ -600,6 +709,7 @@ async def latency(dut) -> None:
             "C_DIV_LATENCY",
             "C_READ_REG",
             "C_OPERAND_REG",
+            "C_FRAME_BUFFERS",
         )
     }
     tb.log.info(
@@ -813,6 +923,13 @@ async def recip_stream(dut) -> None:
 # ============================================================================ pytest
 
 CONFIGS = [{"C_PIVOT": p, "C_LANES": n} for p in (0, 1) for n in (1, 2, 3, 6)]
+# back to back: the default, pivoting with 2 lanes, one frame buffer (the frames / truncated
+# / reset tests of CONFIGS run with two; one buffer runs them in LATENCY_VARIANTS)
+OVERLAP_CONFIGS = [
+    {"C_PIVOT": 0, "C_LANES": 1},
+    {"C_PIVOT": 1, "C_LANES": 2},
+    {"C_PIVOT": 0, "C_LANES": 6, "C_FRAME_BUFFERS": 1},
+]
 # other arithmetic: the shortest and longest fp pipelines, and the general fp32_div
 LATENCY_VARIANTS = [
     {"C_PIVOT": 0, "C_LANES": 2, "C_MEM_STYLE": 2},  # the matrix in LUT RAM
@@ -831,6 +948,7 @@ LATENCY_VARIANTS = [
         "C_ADD_LATENCY": 1,
         "C_DIV_RADIX_BITS": 4,
         "C_DIV_LATENCY": 9,
+        "C_FRAME_BUFFERS": 1,
     },
     {
         "C_PIVOT": 1,
@@ -840,7 +958,7 @@ LATENCY_VARIANTS = [
         "C_DIV_RADIX_BITS": 1,
         "C_DIV_LATENCY": 29,
     },
-    {"C_PIVOT": 0, "C_LANES": 1, "C_RECIP": 0},
+    {"C_PIVOT": 0, "C_LANES": 1, "C_RECIP": 0, "C_FRAME_BUFFERS": 1},
     {"C_PIVOT": 1, "C_LANES": 3, "C_RECIP": 0, "C_DIV_RADIX_BITS": 4, "C_DIV_LATENCY": 10},
     # without the read and operand registers (the unpipelined schedule)
     {"C_PIVOT": 1, "C_LANES": 2, "C_READ_REG": 0, "C_OPERAND_REG": 0},
@@ -855,7 +973,9 @@ def _id(cfg: dict) -> str:
 
 
 def _run(cfg: dict, tests: list[str]) -> Path:
-    return _run_tb("matinv6x6", "sim", {**FP_DEFAULT, **STAGES_DEFAULT, **cfg}, tests)
+    return _run_tb(
+        "matinv6x6", "sim", {**FP_DEFAULT, **STAGES_DEFAULT, **BUFFERS_DEFAULT, **cfg}, tests
+    )
 
 
 def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:
@@ -867,6 +987,13 @@ def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_matinv(cfg: dict) -> None:
     _run(cfg, ["frames", "innovation", "directed", "truncated", "reset_midframe"])
+
+
+@pytest.mark.parametrize("cfg", OVERLAP_CONFIGS, ids=_id)
+def test_matinv_overlap(cfg: dict) -> None:
+    """Back-to-back frames with and without the second frame buffer."""
+    one_buffer = cfg.get("C_FRAME_BUFFERS") == 1
+    _run(cfg, ["overlap", "overlap_restart"] + (["truncated", "reset_midframe"] * one_buffer))
 
 
 def test_matinv_kalman_replay() -> None:

@@ -32,7 +32,10 @@ module axis_matinv6x6 #(
     // matinv6x6: register the memory read word (1) or not (0)
     parameter integer C_READ_REG       = 1,
     // matinv6x6: register the multiplier operands (1) or not (0)
-    parameter integer C_OPERAND_REG    = 1
+    parameter integer C_OPERAND_REG    = 1,
+    // matinv6x6: frame buffers (1: one frame at a time, 2: the next one read and
+    // started while one computes and is sent)
+    parameter integer C_FRAME_BUFFERS  = 2
 ) (
     input  wire        aclk,
     input  wire        aresetn,
@@ -93,7 +96,8 @@ module axis_matinv6x6 #(
         .C_DIV_LATENCY    (C_DIV_LATENCY),
         .C_MEM_STYLE      (C_MEM_STYLE),
         .C_READ_REG       (C_READ_REG),
-        .C_OPERAND_REG    (C_OPERAND_REG)
+        .C_OPERAND_REG    (C_OPERAND_REG),
+        .C_FRAME_BUFFERS  (C_FRAME_BUFFERS)
     ) u_core (
         .FSL_Clk       (aclk),
         .FSL_Rst       (rst),

@@ -8,10 +8,14 @@
 // write-back (wb_*, a whole group into memory !wb_step[0]); the two never meet (step 1
 // starts after step 0 has read every row). Reads: the row ops' group (iss_*) from both
 // memories; memory 0's port belongs to the output (out_*) while out_on. rd0 / rd1 are
-// the words of the address of the previous clock.
+// the words of the address of the previous clock; rdo is the output's (memory 0's).
+// With two frame buffers (C_FRAME_BUFFERS = 2) a third memory of the same banks, the
+// output memory, takes the last step's write-back instead of memory 0 and has its read
+// port for the output alone (rdo): the next frame's input and steps may then use
+// memories 0 and 1 while this one's result is sent.
 //
 // Parameters: C_LANES (1, 2, 3, 6), C_MEM_STYLE (ram_sdp's: 0 automatic, 1 block RAM,
-// 2 LUT RAM).
+// 2 LUT RAM), C_FRAME_BUFFERS (1, 2).
 
 `resetall
 `timescale 1ns / 1ps
@@ -21,7 +25,9 @@ module matinv_banks #(
     // multiply-subtract lanes = banks per memory (1, 2, 3 or 6)
     parameter integer C_LANES     = 1,
     // ram_sdp's C_MEM_STYLE: 0 automatic (by depth), 1 block RAM, 2 LUT RAM
-    parameter integer C_MEM_STYLE = 1
+    parameter integer C_MEM_STYLE = 1,
+    // frame buffers (matinv6x6's C_FRAME_BUFFERS): 2 adds the output memory
+    parameter integer C_FRAME_BUFFERS = 1
 ) (
     input  wire                  clk,
 
@@ -45,7 +51,8 @@ module matinv_banks #(
     input  wire [2:0]            out_phys,
     input  wire [2:0]            out_grp,
     output wire [32*C_LANES-1:0] rd0,
-    output wire [32*C_LANES-1:0] rd1
+    output wire [32*C_LANES-1:0] rd1,
+    output wire [32*C_LANES-1:0] rdo
 );
 
     localparam integer L     = C_LANES;
@@ -79,12 +86,17 @@ module matinv_banks #(
     wire [AW-1:0] out_addr = {out_phys, out_grp[GW-1:0]};
     wire [L-1:0]  in_we;
 
-    // step c writes memory !c[0]; memory 0 also takes the input
-    wire            wb_m0    = wb_valid && wb_step[0];
+    localparam integer FB2 = (C_FRAME_BUFFERS == 2) ? 1 : 0;
+    localparam [2:0] STEP_5 = 3'd5;
+
+    // step c writes memory !c[0]; memory 0 also takes the input; with two buffers the
+    // last step writes the output memory
+    wire            wb_out   = (FB2 != 0) && wb_valid && wb_step == STEP_5;
+    wire            wb_m0    = wb_valid && wb_step[0] && !wb_out;
     wire [L-1:0]    m0_we    = wb_m0 ? {L{1'b1}} : in_we;
     wire [AW-1:0]   m0_waddr = wb_m0 ? wb_addr : in_addr;
     wire [32*L-1:0] m0_wdata = wb_m0 ? wb_data : {L{in_data}};
-    wire [AW-1:0]   m0_raddr = out_on ? out_addr : iss_addr;
+    wire [AW-1:0]   m0_raddr = (out_on && FB2 == 0) ? out_addr : iss_addr;
     wire            m1_we    = wb_valid && !wb_step[0];
 
     genvar gk;
@@ -101,9 +113,19 @@ module matinv_banks #(
                 .wr_en(m1_we), .wr_addr(wb_addr), .wr_data(wb_data[32*gk +: 32]),
                 .rd_en(1'b1), .rd_addr(iss_addr), .rd_data(rd1[32*gk +: 32]));
         end
+        if (FB2 != 0) begin : g_out
+            for (gk = 0; gk < L; gk = gk + 1) begin : g_bank
+                ram_sdp #(.C_WIDTH(32), .C_DEPTH(DEPTH), .C_MEM_STYLE(C_MEM_STYLE)) u_memo (
+                    .clk(clk),
+                    .wr_en(wb_out), .wr_addr(wb_addr), .wr_data(wb_data[32*gk +: 32]),
+                    .rd_en(1'b1), .rd_addr(out_addr), .rd_data(rdo[32*gk +: 32]));
+            end
+        end else begin : g_no_out
+            assign rdo = rd0;
+        end
     endgenerate
 
-    wire unused = ^{wb_grp, iss_grp, out_grp, wb_step[2:1]};
+    wire unused = ^{wb_grp, iss_grp, out_grp, wb_step[2:1], out_on};
 
 endmodule
 

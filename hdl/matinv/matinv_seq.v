@@ -13,9 +13,14 @@
 // issued). rows: the scoreboard, 3 bits per physical row (0 not loaded, 1 loaded, c+2
 // step c written back), from the input (in_*) and the write-back (wb_*).
 //
+// With two frame buffers the last step writes the output memory, which the transmitter
+// must have taken for this frame first (out_free), and its write-backs do not count
+// here (they may arrive after the next frame has started; matinv_handoff counts them).
+//
 // Parameters: C_LANES (1, 2, 3, 6), C_MUL_LATENCY and C_OPERAND_REG (together: the
 // clocks from a scale's operands to its products, which an elim waits for), C_BYPASS
-// (1: a scale may start before its reciprocal has left the divider, recip_due).
+// (1: a scale may start before its reciprocal has left the divider, recip_due),
+// C_FRAME_BUFFERS (1, 2).
 
 `resetall
 `timescale 1ns / 1ps
@@ -29,12 +34,15 @@ module matinv_seq #(
     // 1: start a scale as its reciprocal arrives (2+ lanes), 0: once it is stored
     parameter integer C_BYPASS      = 0,
     // clocks from the operand selection to the multipliers (matinv_lanes' C_OPERAND_REG)
-    parameter integer C_OPERAND_REG = 1
+    parameter integer C_OPERAND_REG = 1,
+    // frame buffers (matinv6x6's C_FRAME_BUFFERS)
+    parameter integer C_FRAME_BUFFERS = 1
 ) (
     input  wire                 clk,
     input  wire                 rst,
     input  wire                 kill,           // frame start: back to step 0
     input  wire                 frame_open,
+    input  wire                 out_free,       // the last step may start
 
     // row ops issued
     input  wire                 score_issue,    // the pivot search takes this clock
@@ -71,6 +79,9 @@ module matinv_seq #(
     localparam [2:0] IDX_LAST = 3'd5;
     localparam [2:0] STEP_END = 3'd6;     // every row op issued
     localparam [2:0] ROW_LOADED = 3'd1;
+    localparam [2:0] STEP_5 = 3'd5;
+    // with two buffers the last step's write-backs are not counted
+    localparam integer FB2 = (C_FRAME_BUFFERS == 2) ? 1 : 0;
     // an elim may start this many clocks after its scale: its first operands meet the
     // scale's first products at the multiplier outputs
     localparam [7:0] PROW_WAIT = C_MUL_LATENCY[7:0] + C_OPERAND_REG[7:0] - 8'd1;
@@ -139,7 +150,7 @@ module matinv_seq #(
 
     wire row_ok   = sel3(rows_q, seq_phys) == c_q + 3'd1;
     wire scale_ok = (pivinv_for == c_q) || (C_BYPASS != 0 && sel1(recip_due, c_q));
-    wire ro_ready = (c_q != STEP_END) && row_ok &&
+    wire ro_ready = (c_q != STEP_END) && row_ok && (c_q != STEP_5 || out_free) &&
                     (seq_scale ? scale_ok : (prow_wait_q == 8'd0));
 
     assign ro_start  = !active_q && !score_issue && ro_ready && frame_open;
@@ -211,7 +222,7 @@ module matinv_seq #(
             if (in_word && in_col == IDX_LAST && in_row == i[2:0]) begin
                 rows_d[3*i +: 3] = ROW_LOADED;
             end
-            if (wb_valid && wb_last && wb_phys == i[2:0]) begin
+            if (wb_valid && wb_last && wb_phys == i[2:0] && (FB2 == 0 || wb_step != STEP_5)) begin
                 rows_d[3*i +: 3] = wb_step + 3'd2;
             end
         end

@@ -17,6 +17,7 @@ module tb_matinv6x6 #(
     parameter integer C_MEM_STYLE = 1,
     parameter integer C_READ_REG = 1,
     parameter integer C_OPERAND_REG = 1,
+    parameter integer C_FRAME_BUFFERS = 2,
     // depth of both links
     parameter integer C_FSL_DEPTH = 16
 ) (
@@ -88,7 +89,8 @@ module tb_matinv6x6 #(
         .C_DIV_LATENCY(C_DIV_LATENCY),
         .C_MEM_STYLE(C_MEM_STYLE),
         .C_READ_REG(C_READ_REG),
-        .C_OPERAND_REG(C_OPERAND_REG)
+        .C_OPERAND_REG(C_OPERAND_REG),
+        .C_FRAME_BUFFERS(C_FRAME_BUFFERS)
     ) u_kernel (
         .FSL_Clk(clk),
         .FSL_Rst(fsl_rst),

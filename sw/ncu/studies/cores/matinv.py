@@ -19,6 +19,9 @@ FP_DEFAULT = {
 }
 # the read and operand registers in front of the lanes (hdl/matinv/matinv_lanes.v)
 STAGES_DEFAULT = {"C_READ_REG": 1, "C_OPERAND_REG": 1}
+# two frame buffers: the next frame is read while one computes and starts when its last
+# row op is issued (docs/design.md §4.1); 1: one frame at a time
+BUFFERS_DEFAULT = {"C_FRAME_BUFFERS": 2}
 # reciprocal latency per radix: fp32_recip iterations + 3, fp32_div iterations + 5 (the
 # registers that take each unit past 100 MHz)
 _DIV = {1: {1: 30, 2: 17, 4: 10}, 0: {1: 31, 2: 18, 4: 12}}
@@ -31,6 +34,7 @@ def _cfg(pivot: int, lanes: int, radix: int = 2, **extra: int) -> dict:
         "C_LANES": lanes,
         **FP_DEFAULT,
         **STAGES_DEFAULT,
+        **BUFFERS_DEFAULT,
         "C_DIV_RADIX_BITS": radix,
         "C_DIV_LATENCY": _DIV[recip][radix],
         **extra,
@@ -39,13 +43,18 @@ def _cfg(pivot: int, lanes: int, radix: int = 2, **extra: int) -> dict:
 
 #: (name, parameters, note)
 STUDY_CONFIGS: list[tuple[str, dict, str]] = [
-    # the smallest arithmetic: reciprocal radix 1
+    # the smallest arithmetic: reciprocal radix 1, one frame at a time
     (
         "matinv6x6 smallest (no pivot, 1 lane, recip radix 1)",
-        _cfg(0, 1, 1),
+        _cfg(0, 1, 1, C_FRAME_BUFFERS=1),
         "smallest",
     ),
     ("matinv6x6 default (no pivot, 1 lane)", _cfg(0, 1), "default"),
+    (
+        "matinv6x6 default, 1 frame buffer",
+        _cfg(0, 1, C_FRAME_BUFFERS=1),
+        "no overlap",
+    ),
     ("matinv6x6 no pivot, 1 lane, fp32_div", _cfg(0, 1, C_RECIP=0), "general divider"),
     ("matinv6x6 no pivot, 1 lane, LUT RAM", _cfg(0, 1, C_MEM_STYLE=2), "no block RAM"),
     ("matinv6x6 no pivot, 2 lanes", _cfg(0, 2), ""),
@@ -76,8 +85,10 @@ LATENCY = {
         ("div lat", "C_DIV_LATENCY"),
         ("mul lat", "C_MUL_LATENCY"),
         ("add lat", "C_ADD_LATENCY"),
+        ("buffers", "C_FRAME_BUFFERS"),
         ("cycles", "cycles"),
         ("last in -> first out", "first_out_after_last_in"),
+        ("start -> last issue", "compute_cycles"),
         ("frame period", "frame_period"),
         ("x MicroBlaze BRAM", "speedup_vs_bram_microblaze"),
     ],
@@ -87,7 +98,8 @@ LATENCY = {
 }
 
 #: `ncu timing`: the cycles beside Fmax are one frame, first word in to status out; the
-#: throughput is one frame per "frame_period" cycles (frames sent back to back)
+#: throughput is one frame per "frame_period" cycles (frames sent back to back; with two
+#: frame buffers the next frame starts when one has issued its last row op)
 TIMING = {
     "title": "6x6 inverse (matinv6x6)",
     "cycles": "cycles",

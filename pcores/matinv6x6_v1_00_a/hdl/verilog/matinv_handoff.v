@@ -1,0 +1,1 @@
+../../../../hdl/matinv/matinv_handoff.v
