@@ -41,6 +41,9 @@ module matinv6x6_formal #(
     parameter integer C_DIV_RADIX_BITS = 4,
     parameter integer C_DIV_LATENCY = 9,
     parameter integer C_MEM_STYLE   = 2,
+    // one frame at a time: the model below reads no word while a frame is unanswered
+    // (C_FRAME_BUFFERS = 2 reads the next frame meanwhile; it is not proven here)
+    parameter integer C_FRAME_BUFFERS = 1,
     parameter integer F_LIVE        = 0,
     parameter integer F_BOUND       = 200,
     // 1: the input data are 0 (the cover task: a witness needs no particular data, and
@@ -66,7 +69,8 @@ module matinv6x6_formal #(
         .C_PIVOT(C_PIVOT), .C_LANES(C_LANES),
         .C_MUL_LATENCY(C_MUL_LATENCY), .C_ADD_LATENCY(C_ADD_LATENCY),
         .C_RECIP(C_RECIP), .C_DIV_RADIX_BITS(C_DIV_RADIX_BITS),
-        .C_DIV_LATENCY(C_DIV_LATENCY), .C_MEM_STYLE(C_MEM_STYLE)
+        .C_DIV_LATENCY(C_DIV_LATENCY), .C_MEM_STYLE(C_MEM_STYLE),
+        .C_FRAME_BUFFERS(C_FRAME_BUFFERS)
     ) dut (
         .FSL_Clk(clk), .FSL_Rst(rst),
         .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data),
@@ -178,8 +182,8 @@ module matinv6x6_formal #(
 
     // ------------------------------------------------------------------ invariants
     // the receiver's state is the model's, the transmitter's position is f_out
-    wire [1:0] rx_state = dut.u_rx.fstate_q;
-    wire [5:0] rx_pos   = 6'd6 * {3'd0, dut.u_rx.row_q} + {3'd0, dut.u_rx.col_q};
+    wire [1:0] rx_state = dut.u_rx.g_direct.fstate_q;
+    wire [5:0] rx_pos   = 6'd6 * {3'd0, dut.u_rx.g_direct.row_q} + {3'd0, dut.u_rx.g_direct.col_q};
     wire [5:0] tx_pos   = 6'd6 * {3'd0, dut.u_tx.i_q} + {3'd0, dut.u_tx.j_q};
     // the transmitter reads ahead: words f_out .. f_out + cnt - 1 are queued (the head
     // first), then the read register's word (v2), then the memory read's (v1); word 36
@@ -208,9 +212,9 @@ module matinv6x6_formal #(
         assert (rx_state != 2'd3);
         assert ((rx_state == 2'd1) == f_open);
         assert ((rx_state == 2'd2) == f_pend);
-        if (f_open) assert (rx_pos == f_cnt && dut.u_rx.col_q <= 3'd5);
-        assert (dut.u_rx.discards_q == f_disc);
-        assert (dut.u_rx.stray_q == f_stray);
+        if (f_open) assert (rx_pos == f_cnt && dut.u_rx.g_direct.col_q <= 3'd5);
+        assert (dut.u_rx.g_direct.discards_q == f_disc);
+        assert (dut.u_rx.g_direct.stray_q == f_stray);
         assert (dut.u_tx.step <= 3'd6);
         assert (dut.u_tx.j_q <= 3'd5);
         assert (dut.u_tx.st_q == (dut.u_tx.i_q == 3'd6));

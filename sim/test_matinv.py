@@ -553,32 +553,34 @@ async def reset_midframe(dut, phase: str) -> None:
 async def overlap(dut) -> None:
     """Back-to-back frames (docs/design.md §4.1, C_FRAME_BUFFERS): unstalled, and under
     random input idle and output back-pressure, bit-exact with the model; the period
-    between status words is exact: with two buffers the compute time (frame start ->
-    last row op issued) + 1, the input and the output hidden (with this idle and
-    back-pressure they take less than a frame's compute), with one buffer the latency
-    + 1."""
+    between frame starts is the same with and without them (with two buffers: the
+    input and the output are hidden, they take less than a frame's compute here), and
+    against one frame's cycles as _check_period says."""
     tb = TB(dut)
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
     buffers = harness.param("C_FRAME_BUFFERS")
     await tb.reset()
     one = await _frame_cycles(tb, innovation_covariance(rng))
-    expected = one["compute_cycles"] + 1 if buffers == 2 else one["cycles"] + 1
-    assert await _period(tb, rng, 6) == expected
+    period, free = await _periods(tb, rng, 6)
+    _check_period(one, period)
+    assert len(free) == 1, f"unstalled frame starts {sorted(free)} apart: not periodic"
     tb.set_idle_generator(pauses["random30"](int(rng.integers(1 << 31))))
     tb.set_backpressure_generator(pauses["every4"](int(rng.integers(1 << 31))))
-    period, starts = await _periods(tb, rng, 6)
+    stalled_period, starts = await _periods(tb, rng, 6)
     tb.log.info(
-        "%s; under idle / back-pressure: %.1f clocks per status word, frame starts %s clocks apart",
+        "%s; %.1f clocks per frame unstalled; under idle / back-pressure: %.1f clocks per "
+        "status word, frame starts %s clocks apart",
         one,
         period,
+        stalled_period,
         sorted(starts),
     )
     if buffers == 2:
         # the computation never waits for the input or the output
-        assert starts == {expected}, f"frame starts {sorted(starts)} apart, not {expected}"
-        assert abs(period - expected) < 1.0
+        assert starts == free, f"frame starts {sorted(starts)} apart, unstalled {free}"
+        assert abs(stalled_period - period) < 1.0
     else:
-        assert min(starts) >= expected and max(starts) > expected, "idle / back-pressure"
+        assert min(starts) >= min(free) and max(starts) > min(free), "idle / back-pressure"
 
 
 @cocotb.test()
@@ -603,6 +605,18 @@ async def overlap_restart(dut) -> None:
             assert int(dut.k_s_exists.value) == 0 and tb.sink.count == 0
         await tb.finish(2)
         assert [st for _, st in tb.received_frames()] == [0, 0x100]
+
+
+def _check_period(one: dict[str, int], period: float) -> None:
+    """The back-to-back period against one frame's cycles: one buffer, the latency + 1
+    (the next frame is read after the status word); two, the next frame starts the clock
+    after the last row op is issued (+ 1) and issues once the results are written, so
+    the period is compute + 1, at most compute + 1 + drain."""
+    if harness.param("C_FRAME_BUFFERS") == 1:
+        assert period == one["cycles"] + 1, f"frame period {period}, latency {one}"
+    else:
+        low = one["compute_cycles"] + 1
+        assert low <= period <= low + one["drain_cycles"], f"frame period {period}: {one}"
 
 
 async def _period(tb: TB, rng: np.random.Generator, n: int) -> float:
@@ -644,6 +658,14 @@ async def _frame_cycles(tb: TB, a: np.ndarray) -> dict[str, int]:
     writes: list[int] = []
     starts: list[int] = []  # the kernel's frame start (kill)
     issued: list[int] = []  # clocks at which every row op of the frame has been issued
+    written: list[int] = []  # ... and every result written back (the last step's rows)
+    k = dut.u_kernel
+    buffers = harness.param("C_FRAME_BUFFERS")
+
+    def all_written() -> bool:
+        if buffers == 2:
+            return int(k.g_handoff.u_handoff.fin_q.value) == 0x3F
+        return int(k.u_seq.rows_q.value) == 0o777777  # every row at 7: step 5 written
 
     async def probe() -> None:
         while len(writes) < 37:
@@ -656,20 +678,25 @@ async def _frame_cycles(tb: TB, a: np.ndarray) -> dict[str, int]:
                 writes.append(t)
             if int(dut.u_kernel.kill.value):
                 starts.append(t)
-            if starts and not issued and int(dut.u_kernel.step.value) == 6:
+            if starts and not issued and int(k.step.value) == 6:
                 issued.append(t)
+            if issued and not written and all_written():
+                written.append(t)
 
     task = cocotb.start_soon(probe())
     tb.send_frame("latency", a)
     await tb.within(task, FRAME_BOUND)
     await tb.finish(1)
-    assert len(reads) == 36 and len(starts) == 1 and len(issued) == 1
+    assert len(reads) == 36 and len(starts) == 1 and len(issued) == 1 and len(written) == 1
     return {
         "cycles": writes[-1] - reads[0],
         # frame start -> every row op issued: with two frame buffers the next frame
         # starts the clock after (its start is registered), so back to back the period
         # is this + 1
         "compute_cycles": issued[0] - starts[0],
+        # every row op issued -> every result written: with two buffers the next frame
+        # issues nothing meanwhile (a short divider can make it wait for them)
+        "drain_cycles": written[0] - issued[0],
         "input_cycles": reads[-1] - reads[0] + 1,
         "first_out_after_last_in": writes[0] - reads[-1],
         "output_cycles": writes[-1] - writes[0] + 1,
@@ -692,11 +719,7 @@ async def latency(dut) -> None:
     assert one["output_cycles"] == 37, "output not one word per clock"
     # throughput: 8 frames queued at once
     period = await _period(tb, rng, 8)
-    buffers = harness.param("C_FRAME_BUFFERS")
-    # one buffer: the next frame is read after the status word; two: it starts when the
-    # previous one has issued its last row op (the input and the output overlap)
-    expected = one["cycles"] + 1 if buffers == 1 else one["compute_cycles"] + 1
-    assert period == expected, f"frame period {period}, expected {expected}"
+    _check_period(one, period)
     cfg = {
         k: harness.param(k)
         for k in (

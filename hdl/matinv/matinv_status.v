@@ -72,11 +72,15 @@ module matinv_status #(
 
     localparam integer FB2 = (C_FRAME_BUFFERS == 2) ? 1 : 0;
 
-    reg opm_inv;                  // a multiply or add raised invalid / overflow this clock
+    reg op_inv;                   // an operation raised invalid / overflow this clock
+    reg op_ovf;
+    reg op_inv_q;                 // ... registered: the OR over all units is one stage
+    reg op_ovf_q;
+    reg opm_inv;                  // two buffers: the multiplies' and adds' alone
     reg opm_ovf;
-    reg opm_inv_q;                // ... registered: the OR over all units is one stage
+    reg opm_inv_q;
     reg opm_ovf_q;
-    reg opd_inv_q;                // the divider's, registered
+    reg opd_inv_q;                // ... and the divider's alone
     reg opd_ovf_q;
 
     always @* begin : gather
@@ -93,6 +97,8 @@ module matinv_status #(
                 opm_ovf = opm_ovf || add_flags[FLW*f + FL_OVERFLOW];
             end
         end
+        op_inv = (res_valid && res_flags[FL_INVALID]) || opm_inv;
+        op_ovf = (res_valid && res_flags[FL_OVERFLOW]) || opm_ovf;
     end
 
     wire in_nan = in_word && is_nan(in_data[30:0]);
@@ -104,7 +110,8 @@ module matinv_status #(
     reg  minv_q, minv_d;
     reg  movf_q, movf_d;
     wire move   = (FB2 != 0) && kill && tx_owns && !status_sent;
-    wire to_old = (FB2 != 0) && moved_q && tail_q;
+    wire moved  = (FB2 != 0) && moved_q;
+    wire to_old = moved && tail_q;
 
     reg sing_q, sing_d;
     reg inv_q, inv_d;
@@ -117,8 +124,8 @@ module matinv_status #(
             ovf_d  = 1'b0;
         end else begin
             sing_d = sing_q || zero_pivot;
-            inv_d  = inv_q || in_nan || opd_inv_q || (opm_inv_q && !to_old);
-            ovf_d  = ovf_q || opd_ovf_q || (opm_ovf_q && !to_old);
+            inv_d  = inv_q || in_nan || (to_old ? opd_inv_q : op_inv_q);
+            ovf_d  = ovf_q || (to_old ? opd_ovf_q : op_ovf_q);
         end
         moved_d = moved_q;
         msing_d = msing_q;
@@ -127,8 +134,8 @@ module matinv_status #(
         if (move) begin
             moved_d = 1'b1;
             msing_d = sing_q;
-            minv_d  = inv_q || opd_inv_q || opm_inv_q;
-            movf_d  = ovf_q || opd_ovf_q || opm_ovf_q;
+            minv_d  = inv_q || op_inv_q;
+            movf_d  = ovf_q || op_ovf_q;
         end else if (to_old) begin
             minv_d  = minv_q || opm_inv_q;
             movf_d  = movf_q || opm_ovf_q;
@@ -140,6 +147,8 @@ module matinv_status #(
 
     always @(posedge clk) begin
         if (rst) begin
+            op_inv_q  <= 1'b0;
+            op_ovf_q  <= 1'b0;
             opm_inv_q <= 1'b0;
             opm_ovf_q <= 1'b0;
             opd_inv_q <= 1'b0;
@@ -150,6 +159,8 @@ module matinv_status #(
             tail_q    <= 1'b0;
             moved_q   <= 1'b0;
         end else begin
+            op_inv_q  <= op_inv;
+            op_ovf_q  <= op_ovf;
             opm_inv_q <= opm_inv;
             opm_ovf_q <= opm_ovf;
             opd_inv_q <= res_valid && res_flags[FL_INVALID];
@@ -169,9 +180,9 @@ module matinv_status #(
 
     always @* begin
         status_w                    = 32'd0;
-        status_w[ST_SINGULAR]       = moved_q ? msing_q : sing_q;
-        status_w[ST_INVALID]        = moved_q ? minv_q : inv_q;
-        status_w[ST_OVERFLOW]       = moved_q ? movf_q : ovf_q;
+        status_w[ST_SINGULAR]       = moved ? msing_q : sing_q;
+        status_w[ST_INVALID]        = moved ? minv_q : inv_q;
+        status_w[ST_OVERFLOW]       = moved ? movf_q : ovf_q;
         status_w[ST_DISCARDS +: 8]  = discards;
     end
 
