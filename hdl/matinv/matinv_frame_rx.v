@@ -220,27 +220,38 @@ module matinv_frame_rx #(
                 .wr_en(w_word), .wr_addr(w_pos), .wr_data(s_data),
                 .rd_en(1'b1), .rd_addr(r_pos), .rd_data(r_data));
 
-            // the replayed word reaches the other units with the memory's read register
+            // the replayed word reaches the other units from a register behind the
+            // memory's read (nothing but wires after a block RAM's output); its start,
+            // position and valid travel beside it through the two stages
+            reg        rd_start_q, rd_word_q;
+            reg  [5:0] rd_pos_q;
             reg        in_start_q, in_word_q;
             reg  [2:0] in_row_q, in_col_q;
+            reg [31:0] in_data_q;
 
             always @(posedge clk) begin
                 if (rst) begin
+                    rd_start_q <= 1'b0;
+                    rd_word_q  <= 1'b0;
                     in_start_q <= 1'b0;
                     in_word_q  <= 1'b0;
                 end else begin
-                    in_start_q <= take;
-                    in_word_q  <= r_rd;
+                    rd_start_q <= take;
+                    rd_word_q  <= r_rd;
+                    in_start_q <= rd_start_q;
+                    in_word_q  <= rd_word_q;
                 end
-                in_row_q <= r_pos[5:3];
-                in_col_q <= r_pos[2:0];
+                rd_pos_q  <= r_pos;
+                in_row_q  <= rd_pos_q[5:3];
+                in_col_q  <= rd_pos_q[2:0];
+                in_data_q <= r_data;
             end
 
             assign in_start = in_start_q;
             assign in_word  = in_word_q;
             assign in_row   = in_row_q;
             assign in_col   = in_col_q;
-            assign in_data  = r_data;
+            assign in_data  = in_data_q;
 
             always @* begin
                 ws_d    = ws_q;
