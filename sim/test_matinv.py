@@ -609,13 +609,14 @@ async def overlap_restart(dut) -> None:
 
 def _check_period(one: dict[str, int], period: float) -> None:
     """The back-to-back period against one frame's cycles: one buffer, the latency + 1
-    (the next frame is read after the status word); two, the next frame starts the clock
-    after the last row op is issued (+ 1) and issues once the results are written, so
-    the period is compute + 1, at most compute + 1 + drain."""
+    (the next frame is read after the status word); two, the next frame is taken the
+    clock the last row op has been issued and starts two clocks later (the input
+    buffer's read and its register), and it issues once the results are written, so the
+    period is compute + 2, at most compute + 2 + drain."""
     if harness.param("C_FRAME_BUFFERS") == 1:
         assert period == one["cycles"] + 1, f"frame period {period}, latency {one}"
     else:
-        low = one["compute_cycles"] + 1
+        low = one["compute_cycles"] + 2
         assert low <= period <= low + one["drain_cycles"], f"frame period {period}: {one}"
 
 
@@ -691,8 +692,7 @@ async def _frame_cycles(tb: TB, a: np.ndarray) -> dict[str, int]:
     return {
         "cycles": writes[-1] - reads[0],
         # frame start -> every row op issued: with two frame buffers the next frame
-        # starts the clock after (its start is registered), so back to back the period
-        # is this + 1
+        # is taken then (back to back the period is this + 2, _check_period)
         "compute_cycles": issued[0] - starts[0],
         # every row op issued -> every result written: with two buffers the next frame
         # issues nothing meanwhile (a short divider can make it wait for them)
