@@ -26,9 +26,10 @@
 // With F_LIVE = 1 (a bounded check, not induction): a complete frame is answered within
 // F_BOUND clocks with FSL_M_Full = 0 (the answer's progress depends on the pipeline,
 // which this proof deliberately does not constrain).
-// Covers (F_DEEP = 1, a whole frame deep): a frame completed (its status word
-// written), a truncated frame reported (a status word with a nonzero discard count), a
-// write held off by FSL_M_Full; (F_DEEP = 0) a restart and a stray run counted.
+// Covers (F_DEEP = 0): a restart and a stray run counted. With F_DEEP = 1 (the
+// frame_reach task, a whole frame deep) one reach target instead: a status word written
+// that reports a truncated frame (a nonzero discard count), after a write held off by
+// FSL_M_Full; a trace violating reach_frame is its witness.
 
 `default_nettype none
 
@@ -41,12 +42,15 @@ module matinv6x6_formal #(
     parameter integer C_DIV_RADIX_BITS = 4,
     parameter integer C_DIV_LATENCY = 9,
     parameter integer C_MEM_STYLE   = 2,
+    // one frame at a time: the model below reads no word while a frame is unanswered
+    // (C_FRAME_BUFFERS = 2 reads the next frame meanwhile; it is not proven here)
+    parameter integer C_FRAME_BUFFERS = 1,
     parameter integer F_LIVE        = 0,
     parameter integer F_BOUND       = 200,
-    // 1: the input data are 0 (the cover task: a witness needs no particular data, and
-    // constant data keep the deep search fast)
+    // 1: the input data are 0 (the reach task: a witness needs no particular data, and
+    // constant data make the data path constant)
     parameter integer F_ZERO_DATA   = 0,
-    // 1: the covers of a whole frame (see below)
+    // 1: the reach target of a whole frame (see below)
     parameter integer F_DEEP        = 0
 ) (
     input wire        clk,
@@ -58,6 +62,10 @@ module matinv6x6_formal #(
 );
 
     wire        s_read;
+    // deep tasks (F_ZERO_DATA = 1): the core reads constant 0 data, so its memories and
+    // data registers hold constants that the .sby's opt removes (the solver sees only
+    // the control); the assumption below states the same for the other tasks' reading
+    wire [31:0] s_data_dut = (F_ZERO_DATA != 0) ? 32'd0 : s_data;
     wire        m_write;
     wire [31:0] m_data;
     wire        m_control;
@@ -66,10 +74,11 @@ module matinv6x6_formal #(
         .C_PIVOT(C_PIVOT), .C_LANES(C_LANES),
         .C_MUL_LATENCY(C_MUL_LATENCY), .C_ADD_LATENCY(C_ADD_LATENCY),
         .C_RECIP(C_RECIP), .C_DIV_RADIX_BITS(C_DIV_RADIX_BITS),
-        .C_DIV_LATENCY(C_DIV_LATENCY), .C_MEM_STYLE(C_MEM_STYLE)
+        .C_DIV_LATENCY(C_DIV_LATENCY), .C_MEM_STYLE(C_MEM_STYLE),
+        .C_FRAME_BUFFERS(C_FRAME_BUFFERS)
     ) dut (
         .FSL_Clk(clk), .FSL_Rst(rst),
-        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data),
+        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data_dut),
         .FSL_S_Control(s_control), .FSL_S_Exists(s_exists),
         .FSL_M_Clk(1'b0), .FSL_M_Write(m_write), .FSL_M_Data(m_data),
         .FSL_M_Control(m_control), .FSL_M_Full(m_full));
@@ -173,13 +182,16 @@ module matinv6x6_formal #(
             assert (s_read == s_exists);
             assert (!m_write);
         end
-        if (F_LIVE != 0) assert (f_wait <= F_BOUND[8:0]);
+        // the frame_live bound (labelled: the deep task keeps only live_* assertions)
+        if (F_LIVE != 0) begin
+            live_wait: assert (f_wait <= F_BOUND[8:0]);
+        end
     end
 
     // ------------------------------------------------------------------ invariants
     // the receiver's state is the model's, the transmitter's position is f_out
-    wire [1:0] rx_state = dut.u_rx.fstate_q;
-    wire [5:0] rx_pos   = 6'd6 * {3'd0, dut.u_rx.row_q} + {3'd0, dut.u_rx.col_q};
+    wire [1:0] rx_state = dut.u_rx.g_direct.fstate_q;
+    wire [5:0] rx_pos   = 6'd6 * {3'd0, dut.u_rx.g_direct.row_q} + {3'd0, dut.u_rx.g_direct.col_q};
     wire [5:0] tx_pos   = 6'd6 * {3'd0, dut.u_tx.i_q} + {3'd0, dut.u_tx.j_q};
     // the transmitter reads ahead: words f_out .. f_out + cnt - 1 are queued (the head
     // first), then the read register's word (v2), then the memory read's (v1); word 36
@@ -208,9 +220,9 @@ module matinv6x6_formal #(
         assert (rx_state != 2'd3);
         assert ((rx_state == 2'd1) == f_open);
         assert ((rx_state == 2'd2) == f_pend);
-        if (f_open) assert (rx_pos == f_cnt && dut.u_rx.col_q <= 3'd5);
-        assert (dut.u_rx.discards_q == f_disc);
-        assert (dut.u_rx.stray_q == f_stray);
+        if (f_open) assert (rx_pos == f_cnt && dut.u_rx.g_direct.col_q <= 3'd5);
+        assert (dut.u_rx.g_direct.discards_q == f_disc);
+        assert (dut.u_rx.g_direct.stray_q == f_stray);
         assert (dut.u_tx.step <= 3'd6);
         assert (dut.u_tx.j_q <= 3'd5);
         assert (dut.u_tx.st_q == (dut.u_tx.i_q == 3'd6));
@@ -236,16 +248,23 @@ module matinv6x6_formal #(
     end
 
     // ------------------------------------------------------------------ covers
-    // F_DEEP = 1: the covers of a whole frame; 0: those of the input
-    // side, reached in a few clocks (a restart counted, a stray run counted once)
+    // F_DEEP = 0: the covers of the input side, reached in a few clocks (a restart
+    // counted, a stray run counted once)
     always @(*) if (f_init && !rst) begin
-        if (F_DEEP != 0) begin
-            cover (f_done);
-            cover (f_trunc_rep);
-            cover (f_held);
-        end else begin
+        if (F_DEEP == 0) begin
             cover (f_open && f_disc == 8'd2 && !f_stray);
             cover (f_open && f_cnt == 6'd3 && f_disc == 8'd1);
+        end
+    end
+
+    // ------------------------------------------------------------------ deep reach
+    // F_DEEP = 1 (the frame_reach task, expect fail): a trace violating reach_frame is
+    // the witness of a whole frame: a status word written (f_done) that reports a
+    // truncated frame (f_trunc_rep: discard count nonzero), after an output word was
+    // held off by FSL_M_Full (f_held). The .sby removes every other assertion.
+    always @(*) if (f_init && !rst) begin
+        if (F_DEEP != 0) begin
+            reach_frame: assert (!(f_done && f_trunc_rep && f_held));
         end
     end
 
