@@ -1,0 +1,1 @@
+../../../../hdl/fp/fp_div_step.v
