@@ -44,7 +44,12 @@ from bfm.scoreboard import Scoreboard
 from ncu import fp32
 from ncu.fp32 import special_values
 from ncu.linalg import from_words, gauss_jordan_inv_status, to_words
-from ncu.studies.cores.matinv import FP_DEFAULT, STAGES_DEFAULT, STUDY_CONFIGS
+from ncu.studies.cores.matinv import (
+    BUFFERS_DEFAULT,
+    FP_DEFAULT,
+    STAGES_DEFAULT,
+    STUDY_CONFIGS,
+)
 
 PERIOD_NS = 10
 FRAMES = int(os.environ.get("MATINV_FRAMES", "12"))
@@ -503,17 +508,26 @@ async def truncated(dut) -> None:
 
 
 @cocotb.test()
-@cocotb.parametrize(phase=["input", "compute", "output"])
+@cocotb.parametrize(phase=["input", "compute", "queued", "output"])
 async def reset_midframe(dut, phase: str) -> None:
-    """Reset while a frame is being read, computed or sent: nothing of it comes out
-    afterwards, and the next frames are correct with no discards counted."""
+    """Reset while a frame is being read, computed or sent, or (queued) while one
+    computes and the next one has been read behind it (two frame buffers; one buffer:
+    it waits in the link): nothing of them comes out afterwards, and the next frames
+    are correct with no discards counted."""
     tb = TB(dut)
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
     await tb.reset()
     tb.sink.enabled = phase != "output"  # a full output link stalls the kernel
     a = innovation_covariance(rng)
     tb.source.send_nowait(frame_words(a))
-    if phase == "input":
+    if phase == "queued":
+        tb.source.send_nowait(frame_words(innovation_covariance(rng)))
+        # 72 words read unstalled take 72 clocks, far less than one frame's compute
+        await ClockCycles(dut.clk, 80)
+        assert tb.sink.count == 0
+        if harness.param("C_FRAME_BUFFERS") == 2:
+            assert tb.source.idle() and int(dut.k_s_exists.value) == 0, "not read"
+    elif phase == "input":
         await ClockCycles(dut.clk, int(rng.integers(3, 30)))
         assert not tb.source.idle()
     elif phase == "compute":
@@ -535,12 +549,124 @@ async def reset_midframe(dut, phase: str) -> None:
     tb.check_accuracy()
 
 
+@cocotb.test()
+async def overlap(dut) -> None:
+    """Back-to-back frames (docs/design.md §4.1, C_FRAME_BUFFERS): unstalled, and under
+    random input idle and output back-pressure, bit-exact with the model; the period
+    between frame starts is the same with and without them (with two buffers: the
+    input and the output are hidden, they take less than a frame's compute here), and
+    against one frame's cycles as _check_period says."""
+    tb = TB(dut)
+    rng = np.random.default_rng(cocotb.RANDOM_SEED)
+    buffers = harness.param("C_FRAME_BUFFERS")
+    await tb.reset()
+    one = await _frame_cycles(tb, innovation_covariance(rng))
+    period, free = await _periods(tb, rng, 6)
+    _check_period(one, period)
+    assert len(free) == 1, f"unstalled frame starts {sorted(free)} apart: not periodic"
+    tb.set_idle_generator(pauses["random30"](int(rng.integers(1 << 31))))
+    tb.set_backpressure_generator(pauses["every4"](int(rng.integers(1 << 31))))
+    stalled_period, starts = await _periods(tb, rng, 6)
+    tb.log.info(
+        "%s; %.1f clocks per frame unstalled; under idle / back-pressure: %.1f clocks per "
+        "status word, frame starts %s clocks apart",
+        one,
+        period,
+        stalled_period,
+        sorted(starts),
+    )
+    if buffers == 2:
+        # the computation never waits for the input or the output
+        assert starts == free, f"frame starts {sorted(starts)} apart, unstalled {free}"
+        assert abs(stalled_period - period) < 1.0
+    else:
+        assert min(starts) >= min(free) and max(starts) > min(free), "idle / back-pressure"
+
+
+@cocotb.test()
+async def overlap_restart(dut) -> None:
+    """A truncated frame arriving while the previous frame computes (two buffers: it is
+    read into the input buffer behind it) does not disturb that frame (its status
+    counts no discard) and is counted in the next frame's status; the same order of
+    words gives the same output with one buffer."""
+    tb = TB(dut)
+    rng = np.random.default_rng(cocotb.RANDOM_SEED)
+    await tb.reset()
+    for cut in (1, 20, 35):
+        tb.new_scoreboard()
+        tb.sink.clear()
+        tb.send_frame("general_dd", general(rng, dominant=True))
+        tb.source.send_nowait(frame_words(general(rng, dominant=True))[:cut])
+        tb.send_frame("general_dd", general(rng, dominant=True), discards=1)
+        if harness.param("C_FRAME_BUFFERS") == 2:
+            await tb.within(tb.source.wait_idle(), FRAME_BOUND)
+            await ClockCycles(dut.clk, 80)
+            # every word is in the kernel and the first frame is still computing
+            assert int(dut.k_s_exists.value) == 0 and tb.sink.count == 0
+        await tb.finish(2)
+        assert [st for _, st in tb.received_frames()] == [0, 0x100]
+
+
+def _check_period(one: dict[str, int], period: float) -> None:
+    """The back-to-back period against one frame's cycles: one buffer, the latency + 1
+    (the next frame is read after the status word); two, the next frame is taken the
+    clock the last row op has been issued and starts two clocks later (the input
+    buffer's read and its register), and it issues once the results are written, so the
+    period is compute + 2, at most compute + 2 + drain."""
+    if harness.param("C_FRAME_BUFFERS") == 1:
+        assert period == one["cycles"] + 1, f"frame period {period}, latency {one}"
+    else:
+        low = one["compute_cycles"] + 2
+        assert low <= period <= low + one["drain_cycles"], f"frame period {period}: {one}"
+
+
+async def _period(tb: TB, rng: np.random.Generator, n: int) -> float:
+    """Queue n innovation covariances at once; the mean clocks between status words
+    (bit-exact against the model, checked by the scoreboard)."""
+    period, _ = await _periods(tb, rng, n)
+    return period
+
+
+async def _periods(tb: TB, rng: np.random.Generator, n: int) -> tuple[float, set[int]]:
+    """As _period, and the set of clocks between the kernel's frame starts."""
+    dut = tb.dut
+    starts: list[int] = []
+
+    async def probe() -> None:
+        while True:
+            await RisingEdge(dut.clk)
+            await ReadOnly()
+            if int(dut.u_kernel.kill.value):
+                starts.append(int(get_sim_time(unit="ns") // PERIOD_NS))
+
+    task = cocotb.start_soon(probe())
+    tb.new_scoreboard()
+    tb.sink.clear()
+    for _ in range(n):
+        tb.send_frame("innovation", innovation_covariance(rng))
+    await tb.finish(n)
+    task.cancel()
+    status = [w.time_ns for w in tb.sink.received if w.control]
+    assert len(status) == n and len(starts) == n
+    return (status[-1] - status[0]) / PERIOD_NS / (n - 1), set(np.diff(starts).tolist())
+
+
 async def _frame_cycles(tb: TB, a: np.ndarray) -> dict[str, int]:
     """Send one frame unstalled into an idle kernel; exact cycle counts from the
     kernel-side handshakes (edges at which FSL_S_Read / FSL_M_Write were high)."""
     dut = tb.dut
     reads: list[int] = []
     writes: list[int] = []
+    starts: list[int] = []  # the kernel's frame start (kill)
+    issued: list[int] = []  # clocks at which every row op of the frame has been issued
+    written: list[int] = []  # ... and every result written back (the last step's rows)
+    k = dut.u_kernel
+    buffers = harness.param("C_FRAME_BUFFERS")
+
+    def all_written() -> bool:
+        if buffers == 2:
+            return int(k.g_handoff.u_handoff.fin_q.value) == 0x3F
+        return int(k.u_seq.rows_q.value) == 0o777777  # every row at 7: step 5 written
 
     async def probe() -> None:
         while len(writes) < 37:
@@ -551,14 +677,26 @@ async def _frame_cycles(tb: TB, a: np.ndarray) -> dict[str, int]:
                 reads.append(t)
             if int(dut.k_m_write.value) and not int(dut.k_m_full.value):
                 writes.append(t)
+            if int(dut.u_kernel.kill.value):
+                starts.append(t)
+            if starts and not issued and int(k.step.value) == 6:
+                issued.append(t)
+            if issued and not written and all_written():
+                written.append(t)
 
     task = cocotb.start_soon(probe())
     tb.send_frame("latency", a)
     await tb.within(task, FRAME_BOUND)
     await tb.finish(1)
-    assert len(reads) == 36
+    assert len(reads) == 36 and len(starts) == 1 and len(issued) == 1 and len(written) == 1
     return {
         "cycles": writes[-1] - reads[0],
+        # frame start -> every row op issued: with two frame buffers the next frame
+        # is taken then (back to back the period is this + 2, _check_period)
+        "compute_cycles": issued[0] - starts[0],
+        # every row op issued -> every result written: with two buffers the next frame
+        # issues nothing meanwhile (a short divider can make it wait for them)
+        "drain_cycles": written[0] - issued[0],
         "input_cycles": reads[-1] - reads[0] + 1,
         "first_out_after_last_in": writes[0] - reads[-1],
         "output_cycles": writes[-1] - writes[0] + 1,
@@ -580,14 +718,8 @@ async def latency(dut) -> None:
     assert one["input_cycles"] == 36, "input stalled although nothing else was running"
     assert one["output_cycles"] == 37, "output not one word per clock"
     # throughput: 8 frames queued at once
-    tb.new_scoreboard()
-    tb.sink.clear()
-    n = 8
-    for _ in range(n):
-        tb.send_frame("innovation", innovation_covariance(rng))
-    await tb.finish(n)
-    status = [w.time_ns for w in tb.sink.received if w.control]
-    period = (status[-1] - status[0]) / PERIOD_NS / (n - 1)
+    period = await _period(tb, rng, 8)
+    _check_period(one, period)
     cfg = {
         k: harness.param(k)
         for k in (
@@ -600,6 +732,7 @@ async def latency(dut) -> None:
             "C_DIV_LATENCY",
             "C_READ_REG",
             "C_OPERAND_REG",
+            "C_FRAME_BUFFERS",
         )
     }
     tb.log.info(
@@ -813,6 +946,13 @@ async def recip_stream(dut) -> None:
 # ============================================================================ pytest
 
 CONFIGS = [{"C_PIVOT": p, "C_LANES": n} for p in (0, 1) for n in (1, 2, 3, 6)]
+# back to back: the default, pivoting with 2 lanes, one frame buffer (the frames / truncated
+# / reset tests of CONFIGS run with two; one buffer runs them in LATENCY_VARIANTS)
+OVERLAP_CONFIGS = [
+    {"C_PIVOT": 0, "C_LANES": 1},
+    {"C_PIVOT": 1, "C_LANES": 2},
+    {"C_PIVOT": 0, "C_LANES": 6, "C_FRAME_BUFFERS": 1},
+]
 # other arithmetic: the shortest and longest fp pipelines, and the general fp32_div
 LATENCY_VARIANTS = [
     {"C_PIVOT": 0, "C_LANES": 2, "C_MEM_STYLE": 2},  # the matrix in LUT RAM
@@ -831,6 +971,7 @@ LATENCY_VARIANTS = [
         "C_ADD_LATENCY": 1,
         "C_DIV_RADIX_BITS": 4,
         "C_DIV_LATENCY": 9,
+        "C_FRAME_BUFFERS": 1,
     },
     {
         "C_PIVOT": 1,
@@ -840,7 +981,7 @@ LATENCY_VARIANTS = [
         "C_DIV_RADIX_BITS": 1,
         "C_DIV_LATENCY": 29,
     },
-    {"C_PIVOT": 0, "C_LANES": 1, "C_RECIP": 0},
+    {"C_PIVOT": 0, "C_LANES": 1, "C_RECIP": 0, "C_FRAME_BUFFERS": 1},
     {"C_PIVOT": 1, "C_LANES": 3, "C_RECIP": 0, "C_DIV_RADIX_BITS": 4, "C_DIV_LATENCY": 10},
     # without the read and operand registers (the unpipelined schedule)
     {"C_PIVOT": 1, "C_LANES": 2, "C_READ_REG": 0, "C_OPERAND_REG": 0},
@@ -855,7 +996,9 @@ def _id(cfg: dict) -> str:
 
 
 def _run(cfg: dict, tests: list[str]) -> Path:
-    return _run_tb("matinv6x6", "sim", {**FP_DEFAULT, **STAGES_DEFAULT, **cfg}, tests)
+    return _run_tb(
+        "matinv6x6", "sim", {**FP_DEFAULT, **STAGES_DEFAULT, **BUFFERS_DEFAULT, **cfg}, tests
+    )
 
 
 def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:
@@ -867,6 +1010,13 @@ def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_matinv(cfg: dict) -> None:
     _run(cfg, ["frames", "innovation", "directed", "truncated", "reset_midframe"])
+
+
+@pytest.mark.parametrize("cfg", OVERLAP_CONFIGS, ids=_id)
+def test_matinv_overlap(cfg: dict) -> None:
+    """Back-to-back frames with and without the second frame buffer."""
+    one_buffer = cfg.get("C_FRAME_BUFFERS") == 1
+    _run(cfg, ["overlap", "overlap_restart"] + (["truncated", "reset_midframe"] * one_buffer))
 
 
 def test_matinv_kalman_replay() -> None:
