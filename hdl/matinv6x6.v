@@ -59,7 +59,12 @@ module matinv6x6 #(
     // 1: one frame at a time (the link waits for the status word); 2: an input buffer
     // and an output memory, so that the next frame is read while one computes and
     // starts while it drains and is sent (docs/design.md §4.1)
-    parameter integer C_FRAME_BUFFERS = 2
+    parameter integer C_FRAME_BUFFERS = 2,
+    // 0: elim m[r][j] - m[c][j] * m[r][c] with the scaled pivot row (NR's order); 1:
+    // m[r][j] - (m'[c][j] * m[r][c]) * pivinv with the row before scaling, so that the
+    // product does not wait for the reciprocal (a second multiplier per lane; other
+    // rounding, the model's product_first; without pivoting, 2+ lanes; docs/design.md §4.1)
+    parameter integer C_PRODUCT_FIRST = 0
 ) (
     input  wire        FSL_Clk,
     input  wire        FSL_Rst,
@@ -109,6 +114,11 @@ module matinv6x6 #(
             $display("matinv6x6: C_FRAME_BUFFERS = %0d, must be 1 or 2", C_FRAME_BUFFERS);
             $finish;
         end
+        if (C_PRODUCT_FIRST != 0 && (C_PRODUCT_FIRST != 1 || C_PIVOT != 0 || C_LANES < 2)) begin
+            $display("matinv6x6: C_PRODUCT_FIRST = %0d, must be 0, or 1 with C_PIVOT = 0 and C_LANES >= 2",
+                     C_PRODUCT_FIRST);
+            $finish;
+        end
     end
 
 
@@ -117,6 +127,11 @@ module matinv6x6 #(
     // written and a scale starts a clock before its reciprocal arrives (bypass muxes).
     // With one lane a step's 36 issue clocks are the limit and they are left out.
     localparam integer BYPASS = (C_LANES >= 2) ? 1 : 0;
+    // clocks from a row op's issue to the clock that takes the reciprocal: the scale's
+    // operand selection, or with C_PRODUCT_FIRST the second multipliers' operand (a
+    // register loaded the clock before the first multipliers' product comes)
+    localparam integer AHEAD = 1 + C_READ_REG +
+                               ((C_PRODUCT_FIRST != 0) ? C_OPERAND_REG + C_MUL_LATENCY - 1 : 0);
 
     wire clk = FSL_Clk;
     wire rst = FSL_Rst;
@@ -232,7 +247,8 @@ module matinv6x6 #(
         .C_MUL_LATENCY(C_MUL_LATENCY),
         .C_BYPASS(BYPASS),
         .C_OPERAND_REG(C_OPERAND_REG),
-        .C_FRAME_BUFFERS(C_FRAME_BUFFERS)
+        .C_FRAME_BUFFERS(C_FRAME_BUFFERS),
+        .C_PRODUCT_FIRST(C_PRODUCT_FIRST)
     ) u_seq (
         .clk(clk), .rst(rst), .kill(kill), .frame_open(frame_open && !hold),
         .out_free(out_free),
@@ -265,7 +281,7 @@ module matinv6x6 #(
         .C_DIV_RADIX_BITS(C_DIV_RADIX_BITS),
         .C_DIV_LATENCY(C_DIV_LATENCY),
         .C_BYPASS(BYPASS),
-        .C_AHEAD(1 + C_READ_REG)
+        .C_AHEAD(AHEAD)
     ) u_pivinv (
         .clk(clk), .rst(rst), .kill(kill),
         .pv_set(pv_set), .pv_set_step(pv_set_step), .pv_set_val(pv_set_val),
@@ -282,7 +298,8 @@ module matinv6x6 #(
         .C_ADD_LATENCY(C_ADD_LATENCY),
         .C_BYPASS(BYPASS),
         .C_READ_REG(C_READ_REG),
-        .C_OPERAND_REG(C_OPERAND_REG)
+        .C_OPERAND_REG(C_OPERAND_REG),
+        .C_PRODUCT_FIRST(C_PRODUCT_FIRST)
     ) u_lanes (
         .clk(clk), .rst(rst), .kill(kill && !tail),
         .ro_issue(ro_issue), .ro_start(ro_start), .iss_scale(iss_scale),

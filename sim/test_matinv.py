@@ -223,8 +223,12 @@ def frame_words(a: np.ndarray) -> list[tuple[int, int]]:
     return [(int(b), int(i == 0)) for i, b in enumerate(bits)]
 
 
-def expected_words(a: np.ndarray, pivot: int, discards: int = 0) -> list[tuple[int, int]]:
-    inv, status = gauss_jordan_inv_status(a, pivot=bool(pivot))
+def expected_words(
+    a: np.ndarray, pivot: int, discards: int = 0, product_first: int = 0
+) -> list[tuple[int, int]]:
+    inv, status = gauss_jordan_inv_status(
+        a, pivot=bool(pivot), product_first=bool(product_first)
+    )
     return [(w, 0) for w in to_words(inv)] + [(status | (min(discards, 255) << 8), 1)]
 
 
@@ -251,6 +255,7 @@ class TB(KernelBench):
         super().__init__(dut, PERIOD_NS)
         self.pivot = harness.param("C_PIVOT")
         self.lanes = harness.param("C_LANES")
+        self.product_first = harness.param("C_PRODUCT_FIRST", 0)
         assert len(dut.in_data) == 32 and len(dut.out_data) == 32
         self.sb = Scoreboard("matinv", self.log)
         self.frames: list[tuple[str, np.ndarray]] = []  # complete frames sent, in order
@@ -267,7 +272,7 @@ class TB(KernelBench):
         return self.sb
 
     def send_frame(self, name: str, a: np.ndarray, discards: int = 0) -> None:
-        self.sb.expect_many(expected_words(a, self.pivot, discards))
+        self.sb.expect_many(expected_words(a, self.pivot, discards, self.product_first))
         self.frames.append((name, a))
         self.source.send_nowait(frame_words(a))
 
@@ -735,6 +740,7 @@ async def latency(dut) -> None:
             "C_FRAME_BUFFERS",
         )
     }
+    product_first = harness.param("C_PRODUCT_FIRST", 0)
     tb.log.info(
         "%s: %d cycles (first word in -> status out), %.1f cycles per frame back to back",
         cfg,
@@ -744,11 +750,13 @@ async def latency(dut) -> None:
     from ncu.studies import figures
 
     name = "matinv6x6_" + "_".join(f"{k.removeprefix('C_').lower()}{v}" for k, v in cfg.items())
+    name += "_product_first1" * product_first
     figures.record(
         name,
         {
             "core": "matinv6x6",
             **cfg,
+            "C_PRODUCT_FIRST": product_first,
             **one,
             "frame_period": round(period, 1),
             "speedup_vs_bram_microblaze": round(11021 / one["cycles"], 1),
@@ -945,7 +953,9 @@ async def recip_stream(dut) -> None:
 
 # ============================================================================ pytest
 
-CONFIGS = [{"C_PIVOT": p, "C_LANES": n} for p in (0, 1) for n in (1, 2, 3, 6)]
+CONFIGS = [{"C_PIVOT": p, "C_LANES": n} for p in (0, 1) for n in (1, 2, 3, 6)] + [
+    {"C_PIVOT": 0, "C_LANES": 6, "C_PRODUCT_FIRST": 1}  # the model's product_first
+]
 # back to back: the default, pivoting with 2 lanes, one frame buffer (the frames / truncated
 # / reset tests of CONFIGS run with two; one buffer runs them in LATENCY_VARIANTS)
 OVERLAP_CONFIGS = [
@@ -986,6 +996,17 @@ LATENCY_VARIANTS = [
     # without the read and operand registers (the unpipelined schedule)
     {"C_PIVOT": 1, "C_LANES": 2, "C_READ_REG": 0, "C_OPERAND_REG": 0},
     {"C_PIVOT": 0, "C_LANES": 6, "C_READ_REG": 1, "C_OPERAND_REG": 0},
+    # product first with 2 lanes (the pivot row in LUT RAM by group) and the shortest
+    # units (the reciprocal due before the divider takes the pivot)
+    {
+        "C_PIVOT": 0,
+        "C_LANES": 2,
+        "C_MUL_LATENCY": 1,
+        "C_ADD_LATENCY": 1,
+        "C_DIV_RADIX_BITS": 4,
+        "C_DIV_LATENCY": 9,
+        "C_PRODUCT_FIRST": 1,
+    },
 ]
 
 
@@ -1050,3 +1071,4 @@ def test_matinv_recip(radix: int, extra: int) -> None:
 def test_matinv_latency(cfg: dict) -> None:
     """Every configuration of the study (sw/ncu/studies/cores/matinv.py)."""
     _run(cfg, ["latency"])
+

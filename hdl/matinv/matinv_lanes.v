@@ -7,22 +7,32 @@
 //   scale  m[c][j] * pivinv, then (-0) + product     (column c itself: 1.0 * pivinv)
 //   elim   m[r][j] - m[c][j] * dum                   (column c itself: 0 - ...)
 //   score  |m[p][c]| * q_p on lane 0 (pivot search), not added
-// and C_OPERAND_REG = 1 registers the operands in front of the multipliers. dum =
+// and C_OPERAND_REG = 1 registers the operands in front of the multipliers.
+// C_PRODUCT_FIRST = 1 puts a second multiplier behind each lane's first (its product
+// straight from the first's output register, the reciprocal from a register):
+//   scale  (m[c][j] * 1.0) * pivinv, then (-0) + product  (x * 1.0 is x, exactly)
+//   elim   m[r][j] - (m[c][j] * dum) * pivinv             (column c: 0 - (1.0 * dum) * ..)
+// so that an elim's first product does not wait for the reciprocal (docs/design.md
+// §4.1); m[c][*] is then the pivot row as the scale read it, caught at its operand stage,
+// and the reciprocals of two steps are kept (an elim of step c may meet the
+// reciprocal of step c+1 arriving). dum =
 // m[r][c] comes from the op's first read (the group holding column c). The scaled pivot
 // row m[c][*] is caught at the multiplier outputs into a small buffer (LUT RAM, or a
 // register with one group), or, with 2+ lanes, forwarded straight from them to the first
 // elim. Every result reaches the write-back (wb_*) exactly C_OPERAND_REG + C_MUL_LATENCY +
-// C_ADD_LATENCY clocks after its operand stage. The tags' valid bits are the truth (the
+// C_ADD_LATENCY clocks after its operand stage (C_PRODUCT_FIRST: C_MUL_LATENCY more). The tags' valid bits are the truth (the
 // units' own out_valid is not used): kill (a frame start) empties the pipelines.
 //
 // Interface: issue (ro_*, iss_*, step) from matinv_seq, scores from matinv_pivot, the
 // registered reads rd0 / rd1 of both memories (step c reads memory c mod 2), the
-// reciprocal from matinv_pivinv. Out: products leaving the multipliers (mo_*, lane 0's
-// mo_res), results leaving the adders (wb_*), and each unit's flags for matinv_status.
+// reciprocal from matinv_pivinv. Out: products going to the adders (mo_*, lane 0's
+// mo_res), results leaving the adders (wb_*), and each unit's flags for matinv_status
+// (with C_PRODUCT_FIRST the two multipliers' flags of a product, together).
 //
 // Parameters: C_LANES (1, 2, 3, 6), C_MUL_LATENCY / C_ADD_LATENCY (passed to the
 // units), C_BYPASS (1: the reciprocal may be taken from the divider output),
-// C_READ_REG and C_OPERAND_REG (0 or 1: the two optional stages).
+// C_READ_REG and C_OPERAND_REG (0 or 1: the two optional stages), C_PRODUCT_FIRST (0, 1:
+// no scores then, matinv6x6 allows it without pivoting only).
 
 `resetall
 `timescale 1ns / 1ps
@@ -40,7 +50,9 @@ module matinv_lanes #(
     // 1: register the memory words before the operand selection
     parameter integer C_READ_REG    = 1,
     // 1: register the operands in front of the multipliers
-    parameter integer C_OPERAND_REG = 1
+    parameter integer C_OPERAND_REG = 1,
+    // 1: elim products m[c][j] * dum first, then times the reciprocal (second multiplier)
+    parameter integer C_PRODUCT_FIRST = 0
 ) (
     input  wire                   clk,
     input  wire                   rst,
@@ -97,12 +109,16 @@ module matinv_lanes #(
     localparam integer A  = C_ADD_LATENCY;
     localparam integer R  = C_READ_REG;
     localparam integer P  = C_OPERAND_REG;
+    localparam integer PF = (C_PRODUCT_FIRST != 0) ? 1 : 0;
+    // clocks from the first multipliers' outputs to the adders' inputs: the second
+    // multipliers
+    localparam integer Q  = PF * M;
     localparam [2:0] L3 = L[2:0];
     // 1: the scaled pivot row may be forwarded from the multiplier outputs to the first
     // elim (matinv_seq's PROW_WAIT starts the elim then); not with 1 lane, where the
     // multiplexer would cost a fifth of the core's Spartan-3 LUTs (the smallest
     // configuration's budget) and the elim waits one clock per step instead
-    localparam integer FWD = (L >= 2 && G <= M + P) ? 1 : 0;
+    localparam integer FWD = (PF == 0 && L >= 2 && G <= M + P) ? 1 : 0;
 
     localparam [31:0] F_ONE      = 32'h3F80_0000;
     localparam [31:0] F_NEG_ZERO = 32'h8000_0000;
@@ -214,6 +230,7 @@ module matinv_lanes #(
 
     reg  [31:0]   dum_q, dum_d;           // m[r][c] of the elim row op
     wire [32*L-1:0] mul_res;              // products leaving the multipliers
+    wire          mt_valid;               // ... their valid and tag
     wire [TW-1:0] mo_tag;
     wire [1:0]    mo_kind = mo_tag[T_KIND +: 2];
     wire [GW-1:0] mo_grp  = mo_tag[T_GRP +: GW];
@@ -222,7 +239,7 @@ module matinv_lanes #(
     wire [31:0]   op_dum = op_first ? lane32(op_rd, lane_of(op_step)) : dum_q;
     // scaled pivot word leaving the multipliers now (forwarded to the first elim; only
     // possible when an elim can start before the scale has issued all its groups)
-    wire          fwd    = (FWD != 0) && mo_valid && mo_kind == K_SCALE &&
+    wire          fwd    = (FWD != 0) && mt_valid && !kill && mo_kind == K_SCALE &&
                            mo_grp == op_grp;
     // the reciprocal leaving the divider now (a scale started before it arrived)
     wire [31:0]   op_pivinv = (C_BYPASS != 0 && recip_now && recip_now_step == op_step)
@@ -255,11 +272,15 @@ module matinv_lanes #(
             case (op_kind)
                 K_SCALE: begin
                     mul_a[32*k +: 32]   = pc ? F_ONE : rd;
-                    mul_b[32*k +: 32]   = op_pivinv;
+                    mul_b[32*k +: 32]   = (PF != 0) ? F_ONE : op_pivinv;
                     old_val[32*k +: 32] = F_NEG_ZERO;
                 end
                 K_ELIM: begin
-                    mul_a[32*k +: 32]   = fwd ? mul_res[32*k +: 32] : prow_rd[32*k +: 32];
+                    if (PF != 0) begin
+                        mul_a[32*k +: 32] = pc ? F_ONE : prow_rd[32*k +: 32];
+                    end else begin
+                        mul_a[32*k +: 32] = fwd ? mul_res[32*k +: 32] : prow_rd[32*k +: 32];
+                    end
                     mul_b[32*k +: 32]   = op_dum;
                     old_val[32*k +: 32] = pc ? 32'd0 : rd;
                 end
@@ -286,30 +307,55 @@ module matinv_lanes #(
     wire [32*L-1:0] old_dly;       // minuends, aligned with the products
     wire [L-1:0]    mul_ov;
     wire [L-1:0]    add_ov;
-    wire            mo_scale = mo_valid && mo_kind == K_SCALE;
-    wire            add_in_valid = mo_valid && mo_kind != K_SCORE;
-    wire            add_sub      = (mo_kind == K_ELIM);
+    wire [5*L-1:0]  m1_flags;      // the first multipliers' flags
+    wire            m1_valid = mt_valid && !kill;
+    wire            mo_scale = m1_valid && mo_kind == K_SCALE;
+    // the scaled pivot row at the multiplier outputs, or (C_PRODUCT_FIRST) the pivot row
+    // as the scale reads it
+    wire            pw_en   = (PF != 0) ? (op_valid && op_kind == K_SCALE) : mo_scale;
+    wire [GW-1:0]   pw_grp  = (PF != 0) ? op_grp : mo_grp;
+    wire [32*L-1:0] pw_data = (PF != 0) ? op_rd : mul_res;
+    // the products going to the adders (C_PRODUCT_FIRST: the second multipliers')
+    wire            pt_valid;
+    wire [TW-1:0]   po_tag;
+    wire [2:0]      pre_step;
+    wire [32*L-1:0] prod;
+    wire            p_valid      = pt_valid && !kill;
+    wire [1:0]      po_kind      = po_tag[T_KIND +: 2];
+    wire            add_in_valid = p_valid && po_kind != K_SCORE;
+    wire            add_sub      = (po_kind == K_ELIM);
 
-    delay_line #(.C_WIDTH(32 * L), .C_DELAY(P + M)) u_old_dly (
+    delay_line #(.C_WIDTH(32 * L), .C_DELAY(P + M + Q)) u_old_dly (
         .clk(clk), .rst(rst), .in_d(old_val), .out_q(old_dly));
+
+    // C_PRODUCT_FIRST: the step of the products leaving the first multipliers in the
+    // next clock (it chooses the reciprocal for the second)
+    generate
+        if (PF != 0) begin : g_pre_step
+            delay_line #(.C_WIDTH(3), .C_DELAY(P + M - 1)) u_pre_step (
+                .clk(clk), .rst(rst), .in_d(op_step), .out_q(pre_step));
+        end else begin : g_no_pre_step
+            assign pre_step = 3'd0;
+        end
+    endgenerate
 
     genvar gk;
     generate
         for (gk = 0; gk < L; gk = gk + 1) begin : g_lane
-            // scaled pivot row, words of this lane by group (LUT RAM, or a register)
+            // pivot row, words of this lane by group (LUT RAM, or a register)
             if (G > 1) begin : g_prow_ram
                 (* ram_style = "distributed" *)
                 reg [31:0] prow_mem [0:G-1];
                 always @(posedge clk) begin
-                    if (mo_scale) begin
-                        prow_mem[mo_grp] <= mul_res[32*gk +: 32];
+                    if (pw_en) begin
+                        prow_mem[pw_grp] <= pw_data[32*gk +: 32];
                     end
                 end
                 assign prow_rd[32*gk +: 32] = prow_mem[op_grp];
             end else begin : g_prow_reg
                 reg [31:0] prow_q, prow_d;
                 always @* begin
-                    prow_d = mo_scale ? mul_res[32*gk +: 32] : prow_q;
+                    prow_d = pw_en ? pw_data[32*gk +: 32] : prow_q;
                 end
                 always @(posedge clk) begin
                     prow_q <= prow_d;
@@ -327,8 +373,60 @@ module matinv_lanes #(
                 .in_b(mul_in_b[32*gk +: 32]),
                 .out_valid(mul_ov[gk]),
                 .out_result(mul_res[32*gk +: 32]),
-                .out_flags(mul_flags[5*gk +: 5])
+                .out_flags(m1_flags[5*gk +: 5])
             );
+
+            if (PF != 0) begin : g_pf
+                // second multiplier: the first's product times the reciprocal of its
+                // step, loaded into b2_q in the clock before the product comes (the one
+                // arriving then, or the stored one of that step's parity)
+                reg  [31:0] piv0_q, piv0_d;     // reciprocal of the last even step
+                reg  [31:0] piv1_q, piv1_d;     // ... odd step
+                reg  [31:0] b2_q, b2_d;
+                wire [4:0]  f1_dly;
+                wire [4:0]  f2;
+                wire        ov2;
+
+                always @* begin
+                    piv0_d = (recip_now && !recip_now_step[0]) ? recip_res : piv0_q;
+                    piv1_d = (recip_now && recip_now_step[0]) ? recip_res : piv1_q;
+                    if (recip_now && recip_now_step == pre_step) begin
+                        b2_d = recip_res;
+                    end else begin
+                        b2_d = pre_step[0] ? piv1_q : piv0_q;
+                    end
+                end
+
+                always @(posedge clk) begin
+                    piv0_q <= piv0_d;
+                    piv1_q <= piv1_d;
+                    b2_q   <= b2_d;
+                end
+
+                fp32_mul #(
+                    .C_LATENCY(C_MUL_LATENCY)
+                ) u_mul2 (
+                    .clk(clk),
+                    .rst(rst),
+                    .in_valid(mt_valid),
+                    .in_a(mul_res[32*gk +: 32]),
+                    .in_b(b2_q),
+                    .out_valid(ov2),
+                    .out_result(prod[32*gk +: 32]),
+                    .out_flags(f2)
+                );
+
+                // the first product's flags, beside it
+                delay_line #(.C_WIDTH(5), .C_DELAY(Q)) u_f1_dly (
+                    .clk(clk), .rst(rst), .in_d(m1_flags[5*gk +: 5]), .out_q(f1_dly));
+
+                assign mul_flags[5*gk +: 5] = f1_dly | f2;
+
+                wire unused_pf = ov2;
+            end else begin : g_one
+                assign prod[32*gk +: 32]    = mul_res[32*gk +: 32];
+                assign mul_flags[5*gk +: 5] = m1_flags[5*gk +: 5];
+            end
 
             fp32_addsub #(
                 .C_LATENCY(C_ADD_LATENCY)
@@ -337,7 +435,7 @@ module matinv_lanes #(
                 .rst(rst),
                 .in_valid(add_in_valid),
                 .in_a(old_dly[32*gk +: 32]),
-                .in_b(mul_res[32*gk +: 32]),
+                .in_b(prod[32*gk +: 32]),
                 .in_sub(add_sub),
                 .out_valid(add_ov[gk]),
                 .out_result(wb_data[32*gk +: 32]),
@@ -347,7 +445,6 @@ module matinv_lanes #(
     endgenerate
 
     // ================================================================ tags
-    wire          mt_valid;
     wire          at_valid;
     wire [TW-1:0] ao_tag;
 
@@ -355,16 +452,20 @@ module matinv_lanes #(
         .clk(clk), .rst(rst || kill), .in_d(op_valid), .out_q(mt_valid));
     delay_line #(.C_WIDTH(TW), .C_DELAY(P + M)) u_mul_tag (
         .clk(clk), .rst(rst), .in_d(op_tag), .out_q(mo_tag));
+    delay_line #(.C_WIDTH(1), .C_DELAY(Q), .C_RESET(1)) u_prod_valid (
+        .clk(clk), .rst(rst || kill), .in_d(mt_valid), .out_q(pt_valid));
+    delay_line #(.C_WIDTH(TW), .C_DELAY(Q)) u_prod_tag (
+        .clk(clk), .rst(rst), .in_d(mo_tag), .out_q(po_tag));
     delay_line #(.C_WIDTH(1), .C_DELAY(A), .C_RESET(1)) u_add_valid (
         .clk(clk), .rst(rst || kill), .in_d(add_in_valid), .out_q(at_valid));
     delay_line #(.C_WIDTH(TW), .C_DELAY(A)) u_add_tag (
-        .clk(clk), .rst(rst), .in_d(mo_tag), .out_q(ao_tag));
+        .clk(clk), .rst(rst), .in_d(po_tag), .out_q(ao_tag));
 
     // none in a restart clock
-    assign mo_valid = mt_valid && !kill;
-    assign mo_score = (mo_kind == K_SCORE);
-    assign mo_pos   = mo_tag[T_POS +: 3];
-    assign mo_res   = mul_res[31:0];
+    assign mo_valid = p_valid;
+    assign mo_score = (po_kind == K_SCORE);
+    assign mo_pos   = po_tag[T_POS +: 3];
+    assign mo_res   = prod[31:0];
     assign wb_valid = at_valid && !kill;
     assign wb_phys  = ao_tag[T_PHYS +: 3];
     assign wb_grp   = {{(3-GW){1'b0}}, ao_tag[T_GRP +: GW]};
@@ -372,7 +473,9 @@ module matinv_lanes #(
     assign wb_last  = ao_tag[T_LAST];
 
     wire unused = ^{iss_grp, mo_tag[T_PHYS +: 3], mo_tag[T_STEP +: 3], mo_tag[T_LAST],
-                    ao_tag[T_KIND +: 2], ao_tag[T_POS +: 3], mul_ov, add_ov};
+                    po_tag[T_PHYS +: 3], po_tag[T_GRP +: GW], po_tag[T_STEP +: 3],
+                    po_tag[T_LAST], ao_tag[T_KIND +: 2], ao_tag[T_POS +: 3], mul_ov, add_ov,
+                    pw_grp, pre_step};
 
 endmodule
 

@@ -6,14 +6,15 @@
 // divider takes it; with C_BYPASS it is also offered in the clock it is made. q
 // requests (q_want, row q_row, operand q_x) have priority and are taken with q_taken.
 // Out: q results (q_valid, q_res_row, res), the step's reciprocal as it leaves the unit
-// (recip_now, recip_now_step; recip_due: within C_AHEAD clocks) and as stored (pivinv,
+// (recip_now, recip_now_step; recip_due: within C_AHEAD clocks, counting, when C_AHEAD
+// >= C_DIV_LATENCY, the pivot the divider takes in this clock) and as stored (pivinv,
 // pivinv_for: its step, 7 none), the unit's flags (res_valid, res_flags), and
 // zero_pivot: a zero pivot went to the divider (singular). kill (frame start) cancels
 // the old frame's requests and divisions, not the one it starts itself.
 //
 // Parameters: C_RECIP (1 fp32_recip, 0 fp32_div with a = 1.0: same bits),
 // C_DIV_RADIX_BITS and C_DIV_LATENCY (passed to the unit, which checks them), C_BYPASS,
-// C_AHEAD (0 .. C_DIV_LATENCY - 2).
+// C_AHEAD (>= 0).
 
 `resetall
 `timescale 1ns / 1ps
@@ -28,7 +29,9 @@ module matinv_pivinv #(
     parameter integer C_DIV_LATENCY    = 17,
     // 1: offer a pivot to the divider in the clock it is known
     parameter integer C_BYPASS         = 0,
-    // recip_due looks this many clocks ahead (a scale's issue to its operand selection)
+    // recip_due looks this many clocks ahead (a scale's issue to the clock that takes
+    // the reciprocal: its operand selection, or with matinv6x6's C_PRODUCT_FIRST its
+    // second multiplier's operand register)
     parameter integer C_AHEAD          = 1
 ) (
     input  wire        clk,
@@ -67,9 +70,14 @@ module matinv_pivinv #(
     localparam integer DT_Q   = 3;
     localparam integer DTW    = 4;
 
+    // the stages recip_due looks at: every one when C_AHEAD reaches past the divider
+    localparam integer AH = (C_AHEAD < D) ? C_AHEAD : D - 1;
+    // 1: also the pivot taken in this clock (its result is C_DIV_LATENCY clocks away)
+    localparam integer AH_NOW = (C_AHEAD >= D) ? 1 : 0;
+
     initial begin
-        if (C_AHEAD < 0 || C_AHEAD > C_DIV_LATENCY - 2) begin
-            $display("matinv_pivinv: C_AHEAD = %0d, must be 0 .. C_DIV_LATENCY - 2", C_AHEAD);
+        if (C_AHEAD < 0) begin
+            $display("matinv_pivinv: C_AHEAD = %0d, must be >= 0", C_AHEAD);
             $finish;
         end
     end
@@ -174,11 +182,15 @@ module matinv_pivinv #(
         dtv_d = {dtv_q[D-2:0] & {(D-1){!kill}}, div_go};
         dtt_d = {dtt_q[DTW*(D-1)-1:0], dt0_tag};
         due   = 6'd0;
-        for (j = 0; j <= C_AHEAD; j = j + 1) begin
+        for (j = 0; j <= AH; j = j + 1) begin
             t = dtt_q[DTW*(D-1-j) +: DTW];
             if (dtv_q[D-1-j] && !kill && !t[DT_Q] && t[DT_IDX +: 3] < 3'd6) begin
                 due[t[DT_IDX +: 3]] = 1'b1;
             end
+        end
+        // the pivot going to the divider now (not a q: one goes first then)
+        if (AH_NOW != 0 && div_go && !q_go && pv_step < 3'd6) begin
+            due[pv_step] = 1'b1;
         end
     end
 

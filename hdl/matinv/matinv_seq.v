@@ -6,8 +6,9 @@
 //
 // Interface: a row op starts (ro_start) when its row has been written back by the
 // previous step, a scale when the step's reciprocal is ready (or, with C_BYPASS, will be
-// by the scale's operand selection), an elim when the scaled pivot row is coming out of the
-// multipliers, and never in a clock the pivot search issues a score. Each issue clock
+// by the clock that takes it), an elim when the scaled pivot row is coming out of the
+// multipliers (C_PRODUCT_FIRST: once the scale has issued, which reads the pivot row the
+// elims multiply), and never in a clock the pivot search issues a score. Each issue clock
 // (ro_issue) names the row (iss_phys), the group (iss_grp), whether it is a scale and
 // whether it is the op's last group. step: the step of the next row op (6: all
 // issued). rows: the scoreboard, 3 bits per physical row (0 not loaded, 1 loaded, c+2
@@ -20,7 +21,7 @@
 // Parameters: C_LANES (1, 2, 3, 6), C_MUL_LATENCY and C_OPERAND_REG (together: the
 // clocks from a scale's operands to its products, which an elim waits for), C_BYPASS
 // (1: a scale may start before its reciprocal has left the divider, recip_due),
-// C_FRAME_BUFFERS (1, 2).
+// C_FRAME_BUFFERS (1, 2), C_PRODUCT_FIRST (matinv6x6's: 0, 1).
 
 `resetall
 `timescale 1ns / 1ps
@@ -36,7 +37,9 @@ module matinv_seq #(
     // clocks from the operand selection to the multipliers (matinv_lanes' C_OPERAND_REG)
     parameter integer C_OPERAND_REG = 1,
     // frame buffers (matinv6x6's C_FRAME_BUFFERS)
-    parameter integer C_FRAME_BUFFERS = 1
+    parameter integer C_FRAME_BUFFERS = 1,
+    // 1: the elims multiply the pivot row before the reciprocal (matinv6x6's)
+    parameter integer C_PRODUCT_FIRST = 0
 ) (
     input  wire                 clk,
     input  wire                 rst,
@@ -82,12 +85,15 @@ module matinv_seq #(
     localparam [2:0] STEP_5 = 3'd5;
     // with two buffers the last step's write-backs are not counted
     localparam integer FB2 = (C_FRAME_BUFFERS == 2) ? 1 : 0;
+    localparam integer PF_FB2 = (C_PRODUCT_FIRST != 0) ? FB2 : 0;
     // an elim may start this many clocks after its scale: its first operands meet the
     // scale's first products at the multiplier outputs (forwarded, matinv_lanes' FWD,
     // 2+ lanes), or one clock later, from the scaled-row buffer they were written into
     // (1 lane: the forwarding multiplexer would cost more LUTs than the one clock per
-    // step it saves)
-    localparam [7:0] PROW_WAIT = C_MUL_LATENCY[7:0] + C_OPERAND_REG[7:0] -
+    // step it saves); with C_PRODUCT_FIRST the elims read the pivot row as the scale read it
+    // (caught at its operand stage, which comes before theirs): no wait
+    localparam [7:0] PROW_WAIT = (C_PRODUCT_FIRST != 0) ? 8'd0 :
+                                 C_MUL_LATENCY[7:0] + C_OPERAND_REG[7:0] -
                                  ((C_LANES >= 2) ? 8'd1 : 8'd0);
 
     // column j -> its group, j / C_LANES (3 bits per column)
@@ -154,7 +160,13 @@ module matinv_seq #(
 
     wire row_ok   = sel3(rows_q, seq_phys) == c_q + 3'd1;
     wire scale_ok = (pivinv_for == c_q) || (C_BYPASS != 0 && sel1(recip_due, c_q));
-    wire ro_ready = (c_q != STEP_END) && row_ok && (c_q != STEP_5 || out_free) &&
+    // C_PRODUCT_FIRST with two buffers: a step's reciprocal may still be in the divider
+    // when its last row op issues, and the next frame starts then (which cancels it):
+    // the frame's last row op waits for the last reciprocal (the result it writes is
+    // sent last, so the wait costs the latency nothing)
+    wire last_ok  = (PF_FB2 == 0) || c_q != STEP_5 || k_q != IDX_LAST ||
+                    pivinv_for == STEP_5;
+    wire ro_ready = (c_q != STEP_END) && row_ok && (c_q != STEP_5 || out_free) && last_ok &&
                     (seq_scale ? scale_ok : (prow_wait_q == 8'd0));
 
     assign ro_start  = !active_q && !score_issue && ro_ready && frame_open;

@@ -18,6 +18,7 @@ module tb_matinv6x6 #(
     parameter integer C_READ_REG = 1,
     parameter integer C_OPERAND_REG = 1,
     parameter integer C_FRAME_BUFFERS = 2,
+    parameter integer C_PRODUCT_FIRST = 0,
     // depth of both links
     parameter integer C_FSL_DEPTH = 16
 ) (
@@ -90,7 +91,8 @@ module tb_matinv6x6 #(
         .C_MEM_STYLE(C_MEM_STYLE),
         .C_READ_REG(C_READ_REG),
         .C_OPERAND_REG(C_OPERAND_REG),
-        .C_FRAME_BUFFERS(C_FRAME_BUFFERS)
+        .C_FRAME_BUFFERS(C_FRAME_BUFFERS),
+        .C_PRODUCT_FIRST(C_PRODUCT_FIRST)
     ) u_kernel (
         .FSL_Clk(clk),
         .FSL_Rst(fsl_rst),

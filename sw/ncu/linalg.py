@@ -14,6 +14,11 @@ Algorithm (in place, one step per column c = 0..n-1, every operation rounded onc
     dum_r     = m[r][c]             for r != c       (before the update)
     m[r][j]   = m'[r][j] − m[c][j] · dum_r           (m'[r][c] = 0: product, then subtract)
 
+With `product_first=True` (matinv6x6's C_PRODUCT_FIRST, docs/design.md §4.1) the elim
+multiplies the pivot row before it is scaled, so that the product does not wait for the
+reciprocal: m[r][j] = m'[r][j] − (m'[c][j] · dum_r) · pivinv (m'[c][c] = 1; two roundings
+in the product, a different result from NR's order); the scale is the same.
+
 With `pivot=True` (scaled partial pivoting, docs/design.md §4.1): before the first step each
 input row gets s_r = max_j |A[r][j]| and q_r = 1/s_r (binary32 division); q_r travels
 with its row. At column c the pivot row is the p >= c that maximises the binary32
@@ -102,7 +107,9 @@ def _reciprocal(x: np.ndarray, flags: _Flags) -> np.ndarray:
     return flags.op(x.dtype.type(1) / x, np.where(x != 0, x, np.inf))
 
 
-def _invert(a: np.ndarray, pivot: bool, flags: _Flags) -> np.ndarray:
+def _invert(
+    a: np.ndarray, pivot: bool, flags: _Flags, product_first: bool = False
+) -> np.ndarray:
     """The elimination on a copy of `a` (dtype kept); exceptions go to `flags`."""
     m = a.copy()
     n = m.shape[0]
@@ -135,17 +142,26 @@ def _invert(a: np.ndarray, pivot: bool, flags: _Flags) -> np.ndarray:
         dum = m[others, c].copy()
         rows = m[others].copy()
         rows[:, c] = dt(0)
-        prod = flags.op(np.multiply.outer(dum, prow), dum[:, None], prow[None, :])
+        if product_first:
+            pre = flags.op(np.multiply.outer(dum, prow_in), dum[:, None], prow_in[None, :])
+            prod = flags.op(pre * pivinv, pre, np.array([pivinv]))
+        else:
+            prod = flags.op(np.multiply.outer(dum, prow), dum[:, None], prow[None, :])
         m[others] = flags.op(rows - prod, rows, prod)
     return m[:, colmap]
 
 
 def gauss_jordan_inv(
-    a: npt.ArrayLike, *, pivot: bool = False, dtype: npt.DTypeLike = np.float32
+    a: npt.ArrayLike,
+    *,
+    pivot: bool = False,
+    dtype: npt.DTypeLike = np.float32,
+    product_first: bool = False,
 ) -> np.ndarray:
     """Inverse of a square matrix by Gauss-Jordan elimination, the operation order of
     matinv6x6 (bit-true with the RTL for 6x6 and dtype float32; dtype float64 runs the
-    same algorithm in double precision for the float64 navigator).
+    same algorithm in double precision for the float64 navigator). `product_first`:
+    the elim order of matinv6x6's C_PRODUCT_FIRST = 1 (module docstring).
 
     `a` is converted to `dtype` first (float32: rounded to nearest, as the core's
     input words). A singular matrix gives Inf/NaN entries, not an exception: use
@@ -157,20 +173,20 @@ def gauss_jordan_inv(
     if m.dtype not in (np.float32, np.float64):
         raise ValueError(f"dtype must be float32 or float64, got {m.dtype}")
     with np.errstate(all="ignore"):
-        return _invert(m, pivot, _Flags())
+        return _invert(m, pivot, _Flags(), product_first)
 
 
 def gauss_jordan_inv_status(
-    a: npt.ArrayLike, *, pivot: bool = False
+    a: npt.ArrayLike, *, pivot: bool = False, product_first: bool = False
 ) -> tuple[NDArray[np.float32], int]:
     """float32 6x6 inverse and the status word matinv6x6 sends (bits as docs/design.md §4.1,
-    discarded-frame count 0)."""
+    discarded-frame count 0); `product_first` as in gauss_jordan_inv."""
     m = np.array(a, dtype=np.float32)
     if m.shape != (6, 6):
         raise ValueError(f"matinv6x6 inverts 6x6 matrices, got shape {m.shape}")
     flags = _Flags()
     with np.errstate(all="ignore"):
-        inv = _invert(m, pivot, flags)
+        inv = _invert(m, pivot, flags, product_first)
     return inv, flags.word()
 
 

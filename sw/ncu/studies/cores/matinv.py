@@ -62,6 +62,13 @@ STUDY_CONFIGS: list[tuple[str, dict, str]] = [
     ("matinv6x6 no pivot, 3 lanes", _cfg(0, 3), ""),
     ("matinv6x6 no pivot, 6 lanes", _cfg(0, 6), ""),
     ("matinv6x6 fastest (no pivot, 6 lanes, div radix 4)", _cfg(0, 6, 4), "fastest"),
+    # the elim's product before the reciprocal (C_PRODUCT_FIRST, other rounding: the
+    # model's product_first; a second multiplier per lane)
+    (
+        "matinv6x6 product first (no pivot, 6 lanes, div radix 4)",
+        _cfg(0, 6, 4, C_PRODUCT_FIRST=1),
+        "fastest, product first",
+    ),
     ("matinv6x6 no pivot, 6 lanes, fp32_div radix 4", _cfg(0, 6, 4, C_RECIP=0), "general divider"),
     ("matinv6x6 pivot, 1 lane", _cfg(1, 1), ""),
     ("matinv6x6 pivot, 2 lanes", _cfg(1, 2), ""),
@@ -86,6 +93,7 @@ LATENCY = {
         ("mul lat", "C_MUL_LATENCY"),
         ("add lat", "C_ADD_LATENCY"),
         ("buffers", "C_FRAME_BUFFERS"),
+        ("product first", "C_PRODUCT_FIRST"),
         ("cycles", "cycles"),
         ("last in -> first out", "first_out_after_last_in"),
         ("start -> last issue", "compute_cycles"),
@@ -105,4 +113,6 @@ TIMING = {
     "cycles": "cycles",
     "period": "frame_period",
     "what": "one frame unstalled, first input word read -> status word written",
+    # every figure records C_PRODUCT_FIRST; a configuration without it has 0
+    "fields": lambda params: {"C_PRODUCT_FIRST": 0, **params},
 }
