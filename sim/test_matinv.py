@@ -197,6 +197,8 @@ def directed_matrices() -> list[tuple[str, np.ndarray, int | None]]:
     # the last row of the inverse is (-0, ..., -0, -1): (+0 * -1) passed as (-0) + (-0)
     perm = np.zeros((6, 6), np.float32)
     perm[np.arange(6), [3, 0, 4, 5, 1, 2]] = [1, 2, 4, 8, 16, 32]
+    big_product = eye.copy()  # product first: 1e30 * 1e30 overflows before the 1/pivot
+    big_product[0, 0], big_product[0, 1], big_product[1, 0] = 1e30, 1e30, 1e30
     return [
         ("identity", eye, 0),
         ("diagonal", diag, 0),
@@ -213,6 +215,7 @@ def directed_matrices() -> list[tuple[str, np.ndarray, int | None]]:
         ("subnormal", subnormal, 0),
         ("signed_zeros", signed_zeros, 0),
         ("permutation", perm, None),
+        ("big_product", big_product, None),
     ]
 
 
@@ -226,9 +229,7 @@ def frame_words(a: np.ndarray) -> list[tuple[int, int]]:
 def expected_words(
     a: np.ndarray, pivot: int, discards: int = 0, product_first: int = 0
 ) -> list[tuple[int, int]]:
-    inv, status = gauss_jordan_inv_status(
-        a, pivot=bool(pivot), product_first=bool(product_first)
-    )
+    inv, status = gauss_jordan_inv_status(a, pivot=bool(pivot), product_first=bool(product_first))
     return [(w, 0) for w in to_words(inv)] + [(status | (min(discards, 255) << 8), 1)]
 
 
@@ -1071,4 +1072,3 @@ def test_matinv_recip(radix: int, extra: int) -> None:
 def test_matinv_latency(cfg: dict) -> None:
     """Every configuration of the study (sw/ncu/studies/cores/matinv.py)."""
     _run(cfg, ["latency"])
-

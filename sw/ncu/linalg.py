@@ -107,9 +107,7 @@ def _reciprocal(x: np.ndarray, flags: _Flags) -> np.ndarray:
     return flags.op(x.dtype.type(1) / x, np.where(x != 0, x, np.inf))
 
 
-def _invert(
-    a: np.ndarray, pivot: bool, flags: _Flags, product_first: bool = False
-) -> np.ndarray:
+def _invert(a: np.ndarray, pivot: bool, flags: _Flags, product_first: bool = False) -> np.ndarray:
     """The elimination on a copy of `a` (dtype kept); exceptions go to `flags`."""
     m = a.copy()
     n = m.shape[0]

@@ -2,7 +2,9 @@
 
 - bit-identical with an independent scalar transcription of Numerical Recipes' `gaussj`
   (pivinv = 1/a[c][c], a[c][c] = 1, scale the row, eliminate with dum = a[r][c] and
-  a[r][c] = 0, NR's column unscrambling), with and without scaled partial pivoting;
+  a[r][c] = 0, NR's column unscrambling), with and without scaled partial pivoting, and
+  in the product-first order of matinv6x6's C_PRODUCT_FIRST (a[r][j] - (a'[c][j] * dum) *
+  pivinv with the row before its scaling);
 - accurate against numpy.linalg.inv (float64) with the issue's thresholds;
 - status word: singular, invalid, overflow (and not for 1/0), discards 0;
 - float64 mode, other sizes, argument checks.
@@ -47,9 +49,10 @@ def _bits(x: np.float32) -> int:
     return int(np.array(x, dtype=np.float32).view(np.uint32))
 
 
-def nr_gaussj(a: np.ndarray, pivot: bool) -> np.ndarray:
+def nr_gaussj(a: np.ndarray, pivot: bool, product_first: bool = False) -> np.ndarray:
     """Scalar NR gaussj in binary32, one np.float32 operation at a time (the reference
-    for the operation order); pivot search as docs/design.md §4.1 (NaN scores lowest)."""
+    for the operation order); pivot search as docs/design.md §4.1 (NaN scores lowest).
+    product_first: each elim multiplies the pivot row as it was before its scaling."""
     one, zero = np.float32(1), np.float32(0)
     n = a.shape[0]
     m = [[np.float32(v) for v in row] for row in np.asarray(a, np.float32)]
@@ -72,6 +75,7 @@ def nr_gaussj(a: np.ndarray, pivot: bool) -> np.ndarray:
             swaps.append((c, best))
         pivinv = one / m[c][c]
         m[c][c] = one
+        unscaled = list(m[c])
         for j in range(n):
             m[c][j] = m[c][j] * pivinv
         for r in range(n):
@@ -79,7 +83,10 @@ def nr_gaussj(a: np.ndarray, pivot: bool) -> np.ndarray:
                 dum = m[r][c]
                 m[r][c] = zero
                 for j in range(n):
-                    m[r][j] = m[r][j] - m[c][j] * dum
+                    if product_first:
+                        m[r][j] = m[r][j] - (unscaled[j] * dum) * pivinv
+                    else:
+                        m[r][j] = m[r][j] - m[c][j] * dum
     for c, p in reversed(swaps):
         for row in m:
             row[c], row[p] = row[p], row[c]
@@ -104,6 +111,30 @@ def test_bit_identical_with_scalar_gaussj(pivot: bool) -> None:
     cases += [special, np.zeros((6, 6), np.float32)]
     for a in cases:
         assert to_words(gauss_jordan_inv(a, pivot=pivot)) == to_words(nr_gaussj(a, pivot))
+        if not pivot:
+            pf = gauss_jordan_inv(a, product_first=True)
+            assert to_words(pf) == to_words(nr_gaussj(a, False, product_first=True))
+
+
+def test_product_first_other_rounding_same_accuracy() -> None:
+    """The product-first order rounds differently (not a relabelled NR) and is as
+    accurate on innovation covariances; its status bits come from its own operations
+    (an overflowing first product is an overflow)."""
+    rng = np.random.default_rng(8)
+    differ, worst = 0, 0.0
+    for _ in range(300):
+        s = innovation_covariance(rng)
+        x, status = gauss_jordan_inv_status(s, product_first=True)
+        assert status == 0
+        differ += to_words(x) != to_words(gauss_jordan_inv(s))
+        worst = max(worst, scaled_error(s, x.astype(np.float64)))
+    assert differ > 100
+    assert worst <= 1e-6
+    big = np.eye(6, dtype=np.float32)
+    big[0, 1] = big[1, 0] = np.float32(1e30)  # 1e30 * 1e30 overflows before 1/pivot
+    big[0, 0] = np.float32(1e30)
+    _, status = gauss_jordan_inv_status(big, product_first=True)
+    assert status & STATUS_OVERFLOW
 
 
 def test_innovation_covariances_accurate() -> None:
