@@ -464,7 +464,8 @@ async def directed(dut) -> None:
     if tb.pivot:
         x = got["permutation"][0]
         assert got["permutation"][1] == 0
-        assert np.array_equal(x, np.linalg.inv(cases[-1][1]).astype(np.float32))
+        perm = {c[0]: c[1] for c in cases}["permutation"]
+        assert np.array_equal(x, np.linalg.inv(perm).astype(np.float32))
         assert relative_error(cases[2][1], got["integers"][0]) < 1e-6
     else:
         assert got["permutation"][1] & ST_SINGULAR  # zero diagonal, no pivoting
