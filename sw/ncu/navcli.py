@@ -321,9 +321,17 @@ def _sim_check(args: argparse.Namespace) -> int:
         "reported, not a goal): mean over the seeds of the outage max and its NEES"
     )
     seeds = range(min(args.seeds, 4))
-    for sf in (False, True):
-        rows = [simcheck.stop_and_go_check(seed, scale_errors=sf) for seed in seeds]
-        label = "unmodelled scale-factor errors" if sf else "no scale-factor errors"
+    for sf, est in ((False, False), (True, False), (True, True)):
+        rows = [
+            simcheck.stop_and_go_check(seed, scale_errors=sf, scale_factors=est) for seed in seeds
+        ]
+        label = (
+            "scale-factor errors estimated (23 states, prior 1 %)"
+            if est
+            else "unmodelled scale-factor errors"
+            if sf
+            else "no scale-factor errors"
+        )
         print(f"  {label} ({len(rows)} seeds):")
         for j, (case, start) in enumerate(simcheck.STOP_AND_GO_STARTS):
             cs = [r[j] for r in rows]

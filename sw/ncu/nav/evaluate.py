@@ -284,6 +284,41 @@ def _nees_prior(res: NavResult, ds: Dataset, windows: list | None, inside: bool)
     return pos, vel
 
 
+def nees_samples(
+    res: NavResult, ds: Dataset, windows: list | None = None, inside: bool = True
+) -> tuple[list[float], list[float], str, str]:
+    """The NEES samples `nees` summarises: (position, velocity, reference source, how
+    they were taken); the same selection and definitions as `nees`."""
+    _, _, _, _, source = reference_track(ds)
+    if len(res.bias_t) == 0:
+        return [], [], source, ""
+    tq = res.bias_t
+    if windows is None:
+        sel = np.ones(len(tq), dtype=bool)
+    else:
+        sel = in_windows(tq, windows) if inside else ~in_windows(tq, windows)
+    if source == "truth":
+        pos, vel = _nees_truth(res, ds, sel)
+        return pos, vel, source, "truth at the history epochs"
+    # history epochs in the run's own outages only: elsewhere the filter has used the
+    # reference
+    pos, vel = _nees_withheld(res, ds, sel & in_windows(tq, res.outages))
+    pp, vv = _nees_prior(res, ds, windows, inside)
+    how = "withheld epochs at the history epochs; used epochs before their update"
+    return pos + pp, vel + vv, source, how
+
+
+def nees_summary(pos: list[float], vel: list[float], source: str, how: str) -> dict:
+    """`nees`'s report of NEES samples: per part the mean, the 95 % bounds of the mean
+    and the fraction above the 95 % quantile."""
+    out: dict = {"epochs": len(pos), "reference": source, "samples": how}
+    if pos:
+        out["position"] = _nees_stats(pos)
+    if vel:
+        out["velocity"] = _nees_stats(vel)
+    return out
+
+
 def nees(res: NavResult, ds: Dataset, windows: list | None = None, inside: bool = True) -> dict:
     """Normalised estimation error squared of the position (3 dof) and velocity (3 dof)
     against the reference; within `windows` only when given (outside them with
@@ -299,28 +334,7 @@ def nees(res: NavResult, ds: Dataset, windows: list | None = None, inside: bool 
     (5 % when honest)."""
     if len(res.bias_t) == 0:
         return {}
-    _, _, _, _, source = reference_track(ds)
-    tq = res.bias_t
-    if windows is None:
-        sel = np.ones(len(tq), dtype=bool)
-    else:
-        sel = in_windows(tq, windows) if inside else ~in_windows(tq, windows)
-    if source == "truth":
-        pos, vel = _nees_truth(res, ds, sel)
-        how = "truth at the history epochs"
-    else:
-        # history epochs in the run's own outages only: elsewhere the filter has used
-        # the reference
-        pos, vel = _nees_withheld(res, ds, sel & in_windows(tq, res.outages))
-        pp, vv = _nees_prior(res, ds, windows, inside)
-        pos, vel = pos + pp, vel + vv
-        how = "withheld epochs at the history epochs; used epochs before their update"
-    out: dict = {"epochs": len(pos), "reference": source, "samples": how}
-    if pos:
-        out["position"] = _nees_stats(pos)
-    if vel:
-        out["velocity"] = _nees_stats(vel)
-    return out
+    return nees_summary(*nees_samples(res, ds, windows, inside))
 
 
 def precision_difference(a: NavResult, b: NavResult) -> dict:
@@ -535,12 +549,17 @@ def monte_carlo(
 ) -> dict:
     """Maximum horizontal error of one outage of `length` s at each start (seconds after
     the first GNSS epoch): one aided run, forked at each start into a run with that
-    outage (the causal filter); with `smooth`, each fork runs on to the end of the data
-    and is smoothed (the smoother's error inside the outage)."""
+    outage (the causal filter), and the NEES inside the outages pooled over the starts
+    (`nees_outages`, as `nees` inside each fork's outage); with `smooth`, each fork
+    runs on to the end of the data and is smoothed (the smoother's error inside the
+    outage)."""
     nav = Navigator(ds, replace(cfg, smooth=False), (), gnss_rate, **nav_kw)
     t0 = float(ds.gnss.t[0])
     causal: list[float | None] = []
     smoothed: list[float | None] = []
+    pos: list[float] = []
+    vel: list[float] = []
+    source = how = ""
     for s in sorted(starts):
         a = t0 + s
         nav.run_until(a - 1e-9)
@@ -559,6 +578,9 @@ def monte_carlo(
         t, dn, de, _ = horizontal_errors(r, ds)
         m = (t >= win[0]) & (t < win[1])
         causal.append(float(np.hypot(dn, de)[m].max()) if m.any() else None)
+        p, v, source, how = nees_samples(r, ds, [win])
+        pos += p
+        vel += v
         if smooth:
             t, dn, de, _ = horizontal_errors(r, ds, smoothed=True)
             m = (t >= win[0]) & (t < win[1])
@@ -568,6 +590,7 @@ def monte_carlo(
         "starts": list(starts),
         "max_horizontal_error_m": causal,
         "causal": _stats(causal),
+        "nees_outages": nees_summary(pos, vel, source, how),
     }
     if smooth:
         out["smoothed_max_horizontal_error_m"] = smoothed
@@ -747,4 +770,15 @@ def format_eval(r: dict) -> str:
                         f"{x['bounds_95'][1]:.2f}] {100 * x['fraction_above_95']:.0f} %"
                     )
             lines.append(f"  {ln:>5} s {where:>8}: " + "; ".join(parts))
+        ne = e["monte_carlo"].get("nees_outages", {})
+        parts = []
+        for part in ("position", "velocity"):
+            x = ne.get(part)
+            if x:
+                parts.append(
+                    f"{part} {x['mean']:.2f} {100 * x['fraction_above_95']:.0f} % "
+                    f"({x['epochs']} epochs)"
+                )
+        if parts:
+            lines.append(f"  {ln:>5} s MC starts: " + "; ".join(parts))
     return "\n".join(lines)

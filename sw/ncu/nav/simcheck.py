@@ -264,6 +264,7 @@ def stop_and_go_check(
     *,
     outage: float = 15.0,
     scale_errors: bool = False,
+    scale_factors: bool = False,
     cases: tuple[tuple[str, float], ...] = STOP_AND_GO_STARTS,
 ) -> list[StopAndGoCheck]:
     """The stop-and-go drive (`stop_and_go_drive`) with a MEMS IMU at 100 Hz mounted
@@ -271,7 +272,9 @@ def stop_and_go_check(
     3 cm vertical, 5 cm/s, 1 Hz): one `outage` s outage at each start of `cases`
     (default `STOP_AND_GO_STARTS`), its maximum horizontal error and the NEES inside it (against
     the truth). With `scale_errors` the IMU has 0.5 % gyro z and 1 % accelerometer
-    scale-factor errors the 17-state filter does not model."""
+    scale-factor errors the 17-state filter does not model; with `scale_factors` the
+    filter estimates them (23 states, prior 1-sigma 1 %, the generic MEMS datasheet
+    figure)."""
     gn = simulate.GnssNoise(sd_horizontal=0.02, sd_vertical=0.03, sd_velocity=0.05, rate=1.0)
     ds = simulate.simulate(
         stop_and_go_drive(),
@@ -290,9 +293,15 @@ def stop_and_go_check(
         scale_errors=((0.0, 0.0, 0.005), (0.01, 0.01, 0.01)) if scale_errors else None,
     )
     t0 = float(ds.gnss.t[0])
+    cfg = NavConfig()
+    if scale_factors:
+        cfg = NavConfig(
+            profile=replace(MEMS, name="mems-sf1", gyro_scale=0.01, accel_scale=0.01),
+            scale_factors=True,
+        )
     out = []
     for case, start in cases:
-        res = run(ds, NavConfig(), [(start, outage)], gnss_rate=1.0)
+        res = run(ds, cfg, [(start, outage)], gnss_rate=1.0)
         t, dn, de, _ = horizontal_errors(res, ds)
         win = (t0 + start, t0 + start + outage)
         m = (t >= win[0]) & (t < win[1])
