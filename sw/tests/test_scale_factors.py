@@ -62,6 +62,31 @@ def test_tune_noise_scale_rule():
     assert choose_noise_scale(rows([(0.5, 4.0), (1.0, 2.0)])) == 0.5
 
 
+def test_tune_noise_scale_walk():
+    """ncu tune scores the process noise scales from 1 towards NEES 3 and stops once
+    the NEES crosses 3 (it falls as the scale grows): the candidate closest to 3 is
+    among those scored, and no more are run than needed."""
+    from ncu.nav.tune import NOISE_SCALES, choose_noise_scale, walk_noise_scales
+
+    for nees_at_1, power in ((1.6, 1.2), (4.0, 1.0), (1.16, 1.5), (0.2, 1.0), (50.0, 1.0)):
+
+        def score(k, a=nees_at_1, p=power):
+            return {"nees_position": a / k**p}
+
+        rows = walk_noise_scales(score)
+        every = [{"process_noise_scale": k, **score(k)} for k in NOISE_SCALES]
+        assert choose_noise_scale(rows) == choose_noise_scale(every), (nees_at_1, power)
+        ks = [r["process_noise_scale"] for r in rows]
+        assert ks == sorted(ks) and 1.0 in ks and len(set(ks)) == len(ks)
+        # stops at the first crossing: at most one candidate beyond it
+        above = [r["nees_position"] > 3.0 for r in rows]
+        assert sum(a != b for a, b in zip(above[:-1], above[1:], strict=True)) <= 1
+    # score(1) given: not recomputed
+    calls = []
+    walk_noise_scales(lambda k: calls.append(k) or {"nees_position": 3.5}, {"nees_position": 2.9})
+    assert 1.0 not in calls and calls == [0.7]
+
+
 @pytest.mark.slow
 def test_drive_nav_toml_holds_what_ncu_tune_chooses(drive_dir):  # noqa: F811
     """`ncu tune` on the drive's first half (minutes: -m slow) chooses the values its
