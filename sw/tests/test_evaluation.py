@@ -34,15 +34,17 @@ def test_eval_protocol_goals_on_the_recorded_drive(evaluation):
     settings chosen blind on the first half (ncu tune) the 15 s series misses its goal
     (docs/navigation.md gives the figures): it is held here to twice the goal (a
     regression guard, not the goal), the Monte-Carlo over all 46 starts to the goal;
-    the other three goals are asserted. The NEES goal is missed too (inside the outages
-    the filter is over-confident, outside slightly conservative): regression guards."""
+    the other three goals are asserted. The NEES goal is missed too (inside the series'
+    outages the filter is over-confident, outside conservative; over the Monte-Carlo's
+    outages near 3 but above the bounds): regression guards."""
     r = evaluation
     assert r["split_s"] == pytest.approx(274.5, abs=0.01) and r["gnss_rate_hz"] == 1.0
     assert r["calibration"]["window_end_s"] == pytest.approx(r["split_s"])
     assert abs(r["calibration"]["imu_time_shift_s"]) < 0.02
     assert r["filter"]["states"] == 17 and not r["filter"]["scale_factors"]
-    # nav.toml's process noise scale, chosen by ncu tune on the first half
-    assert r["filter"]["process_noise_scale"] == 0.35
+    # nav.toml's process noise scale, chosen by ncu tune on the first half's
+    # Monte-Carlo
+    assert r["filter"]["process_noise_scale"] == 0.5
     goals = {"15": (2.5, 0.5), "20": (5.0, 1.2)}
     for ln, (causal, smoothed) in goals.items():
         e = r["lengths"][ln]
@@ -56,15 +58,20 @@ def test_eval_protocol_goals_on_the_recorded_drive(evaluation):
             assert e["series"]["mean_max_horizontal_error_m"] <= causal
         assert e["smoothed"]["mean_max_horizontal_error_m"] <= smoothed
         # NEES (3 dof) regression guards (the goal, the 95 % bounds of the mean, is
-        # missed: docs/navigation.md): inside the outages the mean at most 4 times its
-        # expected 3 and at most half the epochs above the 95 % quantile; outside
-        # (the prediction against each GNSS epoch it is about to use) between half
-        # the lower bound and the upper bound
+        # missed: docs/navigation.md): inside the series' outages the mean at most 10
+        # and at most half the epochs above the 95 % quantile; outside (the prediction
+        # against each GNSS epoch it is about to use) between half the lower bound and
+        # the upper bound; inside the Monte-Carlo's outages (every start) the mean
+        # within a factor 2 of its expected 3 and at most a fifth of the epochs above
+        # the 95 % quantile
         for part in ("position", "velocity"):
             x = e["nees_outages"][part]
-            assert 0 < x["mean"] <= 12.0 and x["fraction_above_95"] <= 0.5, (ln, part, x)
+            assert 0 < x["mean"] <= 10.0 and x["fraction_above_95"] <= 0.5, (ln, part, x)
             x = e["nees_outside"][part]
             assert x["bounds_95"][0] / 2 <= x["mean"] <= x["bounds_95"][1], (ln, part, x)
+            x = e["monte_carlo"]["nees_outages"][part]
+            assert x["epochs"] >= 15 * 40, (ln, part, x)
+            assert 1.5 <= x["mean"] <= 6.0 and x["fraction_above_95"] <= 0.2, (ln, part, x)
         mc = e["monte_carlo"]
         assert mc["causal"]["n"] == len(mc["starts"]) >= 40
         assert np.allclose(np.diff(mc["starts"]), 5.0)

@@ -3,23 +3,27 @@
 the evaluated part of the data (after the split) never influences them.
 
 On the first part (time offset and mounting estimated on it first, as `ncu eval` does),
-GNSS at 1 Hz, a Monte-Carlo over outage starts as `ncu eval` runs on the evaluated
-part: per length L one outage starting every `MC_STEP` s from 40 s, none ending in
-the last 30 s before the split (about 40 starts per length on a 275 s first half,
-against the 4 to 6 outages of a series every 3 L: standstills, starts from rest,
-turns and straights all start outages), each a fork of one aided run
-(`ncu.nav.evaluate.monte_carlo`):
+GNSS at 1 Hz:
 
 1. the vibration factors (white noise per unit of the measured sample-to-sample
    spread, `ImuProfile.gyro_vibration`, `accel_vibration`): every pair of
    `GYRO_VIBRATION` x `ACCEL_VIBRATION`, process noise scale 1, no scale-factor
-   states; the rule: the smallest mean over the lengths of the Monte-Carlo mean of
-   the outage maxima (ties: the smaller factors);
+   states, on outage series of each length L from 40 s every 3 L, none in the last
+   30 s before the split; the rule: the smallest mean over the lengths of the series'
+   mean of the outage maxima (ties: the smaller factors);
+
+then, on a Monte-Carlo over outage starts as `ncu eval` runs on the evaluated part (per
+length one outage starting every `MC_STEP` s from 40 s, none ending in the last 30 s
+before the split: about 40 starts per length on a 275 s first half, against the 4 to 6
+outages of a series, so that standstills, starts from rest, turns and straights all
+start outages; each a fork of one aided run, `ncu.nav.evaluate.monte_carlo`):
+
 2. the scale-factor states (prior 1-sigma the profile's, or the generic MEMS
    datasheet figure of 1 % where the profile states none; their model is checked on
    simulated drives with scale-factor errors, `ncu sim-check`), with step 1's factors
-   and the scale 1: on when they lower step 1's measure, else off; decided before
-   the scale, because the scale sets the 1-sigma of the model that is then run;
+   and the scale 1: on when they lower the mean over the lengths of the Monte-Carlo
+   mean of the outage maxima, else off; decided before the scale, because the scale
+   sets the 1-sigma of the model that is then run;
 3. the process noise scale (the sds of the sensors' process noise in the filter's Q,
    white, vibration and Gauss-Markov drives, times k: neither a standstill nor the
    vibration factors say how much of it reaches the errors while driving), with the
@@ -27,7 +31,8 @@ turns and straights all start outages), each a fork of one aided run
    Monte-Carlo's outages (pooled over the starts and lengths, against the withheld
    GNSS with its stated sds, `ncu.nav.evaluate.nees`) is closest to 3, the mean of a
    chi-square with 3 degrees of freedom (an honest 1-sigma), as a ratio
-   (|ln(NEES / 3)|; ties: the larger k).
+   (|ln(NEES / 3)|; ties: the larger k); the candidates are scored from k = 1 towards
+   NEES 3 until the NEES crosses 3 (`walk_noise_scales`: it falls as k grows).
 
 The result is a `[profile]` and `[filter]` fragment for nav.toml, with the command and
 every candidate's figures.
