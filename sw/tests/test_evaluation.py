@@ -319,6 +319,19 @@ def test_leaving_a_standstill_into_turns():
     assert 0 < leave.nees_position <= 3.0 and 0 < leave.nees_velocity <= 3.0, leave
 
 
+def test_scale_factor_states_restore_an_honest_nees_after_a_standstill():
+    """The same stop-and-go drive with 0.5 % gyro z and 1 % accelerometer scale-factor
+    errors, the outage from the moment of leaving: the 17-state filter, which does not
+    model them, is over-confident there and its outage error grows several times
+    (docs/navigation.md; `ncu sim-check`, stop and go); the 23-state filter (mounting
+    and scale-factor states, prior 1 %) is honest again (NEES at most 3) and its
+    outage error is back near the one without the errors."""
+    cases = (simcheck.STOP_AND_GO_STARTS[1],)
+    (on,) = simcheck.stop_and_go_check(0, scale_errors=True, scale_factors=True, cases=cases)
+    assert 0 < on.nees_position <= 3.0 and 0 < on.nees_velocity <= 3.0, on
+    assert on.outage_max_error_m <= 0.35, on
+
+
 def test_profiles_are_data_not_drive_constants():
     """The profiles in the code are generic; the default for data without one is the
     conservative generic MEMS (worse than the MEMS the simulator draws from)."""
