@@ -147,6 +147,22 @@ MUTANTS = [
         "output frame a row short (status word after 30 data words)",
     ),
     Mutant(
+        "matinv6x6:frame2_prove",
+        "hdl/matinv/matinv_frame_rx.v",
+        "(es_q == E_RUN && eng_done && (ws_q == W_FULL || !tail));",
+        "(es_q == E_RUN && (ws_q == W_FULL || !tail));",
+        "two frame buffers: the buffered frame starts before the one computing has issued "
+        "its last row op (the computing frame is killed, its answer lost)",
+    ),
+    Mutant(
+        "matinv6x6:frame2_prove",
+        "hdl/matinv/matinv_frame_rx.v",
+        "                    wdisc_d = 8'd0;",
+        "                    wdisc_d = wdisc_q;",
+        "two frame buffers: the discard count not cleared when a frame completes (the next "
+        "frame's status word counts the earlier frames' discards too)",
+    ),
+    Mutant(
         "dwt_db5_pipeline:frame_prove",
         "hdl/dwt/dwt_frame.v",
         "rx_trunc_d = 1'b1;",
