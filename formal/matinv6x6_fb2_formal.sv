@@ -51,7 +51,14 @@ module matinv6x6_fb2_formal #(
     parameter integer C_RECIP          = 1,
     parameter integer C_DIV_RADIX_BITS = 4,
     parameter integer C_DIV_LATENCY    = 9,
-    parameter integer C_MEM_STYLE      = 2
+    parameter integer C_MEM_STYLE      = 2,
+    // 1: the input data are 0 (the reach task: a witness needs no particular data, and
+    // constant data make the data path constant)
+    parameter integer F_ZERO_DATA      = 0,
+    // 1: the reach target of two whole answers (see below) instead of the covers,
+    // searched with the inputs narrowed (a witness under them is a witness): no reset
+    // after the first, the input link never empty, the output link never full
+    parameter integer F_DEEP           = 0
 ) (
     input wire        clk,
     input wire        rst,
@@ -62,6 +69,9 @@ module matinv6x6_fb2_formal #(
 );
 
     wire        s_read;
+    // the reach task (F_ZERO_DATA = 1): the core reads constant 0 data, so its memories
+    // and data registers hold constants that the .sby's opt removes
+    wire [31:0] s_data_dut = (F_ZERO_DATA != 0) ? 32'd0 : s_data;
     wire        m_write;
     wire [31:0] m_data;
     wire        m_control;
@@ -74,7 +84,7 @@ module matinv6x6_fb2_formal #(
         .C_FRAME_BUFFERS(2)
     ) dut (
         .FSL_Clk(clk), .FSL_Rst(rst),
-        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data),
+        .FSL_S_Clk(1'b0), .FSL_S_Read(s_read), .FSL_S_Data(s_data_dut),
         .FSL_S_Control(s_control), .FSL_S_Exists(s_exists),
         .FSL_M_Clk(1'b0), .FSL_M_Write(m_write), .FSL_M_Data(m_data),
         .FSL_M_Control(m_control), .FSL_M_Full(m_full));
@@ -98,8 +108,9 @@ module matinv6x6_fb2_formal #(
     reg  [7:0] f_wd = 8'd0;
     reg        f_stray = 1'b0;
     reg  [5:0] f_out = 6'd0;
-    reg        f_st_past = 1'b0;        // covers: a status word written a clock ago
-    reg        f_b2b = 1'b0;            // ... then a data word of the next answer
+    reg        f_rs = 1'b0;             // cover: a restart while a frame is unanswered
+    reg        f_ov = 1'b0;             // reach: a status word with the next frame waiting
+    reg        f_two = 1'b0;            // ... then that frame's status word
 
     wire f_start   = rd && s_control;
     wire f_word    = rd && !s_control && f_open;
@@ -110,6 +121,8 @@ module matinv6x6_fb2_formal #(
     wire [1:0] f_n_pop = st_wr ? f_n - 2'd1 : f_n;
 
     always @(*) if (!f_init) assume (rst);
+    always @(*) if (F_ZERO_DATA != 0) assume (s_data == 32'd0);
+    always @(*) if (F_DEEP != 0 && f_init) assume (!rst && s_exists && !m_full);
 
     always @(posedge clk) begin
         f_rst_past <= rst;
@@ -121,7 +134,6 @@ module matinv6x6_fb2_formal #(
             f_wd      <= 8'd0;
             f_stray   <= 1'b0;
             f_out     <= 6'd0;
-            f_st_past <= 1'b0;
         end else begin
             if (f_start) begin
                 f_open <= 1'b1;
@@ -158,8 +170,9 @@ module matinv6x6_fb2_formal #(
             end else if (wr) begin
                 f_out <= f_out + 6'd1;
             end
-            f_st_past <= st_wr;
-            if (f_init && f_st_past && wr && !m_control) f_b2b <= 1'b1;
+            if (f_init && f_start && f_open && f_n != 2'd0) f_rs <= 1'b1;
+            if (f_init && st_wr && f_n == 2'd2) f_ov <= 1'b1;
+            if (f_init && st_wr && f_ov) f_two <= 1'b1;
         end
     end
 
@@ -357,13 +370,22 @@ module matinv6x6_fb2_formal #(
 
     // ------------------------------------------------------------------ covers
     always @(*) if (f_init && !rst) begin
-        // two frames unanswered, a third being read: the second was read while the
-        // first computed
-        cover (f_n == 2'd2 && f_open);
-        // a restart of the frame being read while an earlier frame is unanswered
-        cover (f_n != 2'd0 && f_open && f_cnt == 6'd1 && f_wd != 8'd0 && !f_stray);
-        // status words back to back: the next answer's first data word the clock after
-        cover (f_b2b);
+        // F_DEEP = 0: a complete frame unanswered (computing) and the next one being
+        // read, after a restart of it (a control word in mid frame)
+        if (F_DEEP == 0) begin
+            cover (f_n == 2'd1 && f_open && f_cnt == 6'd2 && f_rs);
+        end
+    end
+
+    // ------------------------------------------------------------------ deep reach
+    // F_DEEP = 1 (the frame2_reach task, expect fail): a trace violating reach_b2b is
+    // the witness of two answers back to back: a status word written while the next
+    // frame was complete and waiting (f_ov), then that frame's status word (f_two).
+    // The .sby removes every other assertion.
+    always @(*) if (f_init && !rst) begin
+        if (F_DEEP != 0) begin
+            reach_b2b: assert (!f_two);
+        end
     end
 
 endmodule

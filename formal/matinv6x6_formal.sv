@@ -43,7 +43,7 @@ module matinv6x6_formal #(
     parameter integer C_DIV_LATENCY = 9,
     parameter integer C_MEM_STYLE   = 2,
     // one frame at a time: the model below reads no word while a frame is unanswered
-    // (C_FRAME_BUFFERS = 2 reads the next frame meanwhile; it is not proven here)
+    // (C_FRAME_BUFFERS = 2 reads the next frame meanwhile: matinv6x6_fb2_formal.sv)
     parameter integer C_FRAME_BUFFERS = 1,
     parameter integer F_LIVE        = 0,
     parameter integer F_BOUND       = 200,
