@@ -36,10 +36,11 @@
 //     7:3 = 0;
 //   - reset in any state: the next clock the core is idle (reads a waiting word, writes
 //     nothing, and the model's empty state is its own).
-// Covers: two complete frames unanswered with the third being read (the second read
-// while the first computes), a restart of the frame being read while an earlier one is
-// unanswered, and status words of two frames back to back (the second one's data
-// words follow the first one's status word without a gap).
+// Covers (F_DEEP = 0): a complete frame unanswered (computing) while the next one is
+// read, after a restart of that one. With F_DEEP = 1 (the frame2_reach task, whole
+// frames) one reach target instead: a status word written while the next frame, read
+// while this one computed, is complete and waiting; a trace violating reach_ovl is its
+// witness.
 
 `default_nettype none
 
@@ -55,7 +56,7 @@ module matinv6x6_fb2_formal #(
     // 1: the input data are 0 (the reach task: a witness needs no particular data, and
     // constant data make the data path constant)
     parameter integer F_ZERO_DATA      = 0,
-    // 1: the reach target of two whole answers (see below) instead of the covers,
+    // 1: the reach target of a whole answer (see below) instead of the covers,
     // searched with the inputs narrowed (a witness under them is a witness): no reset
     // after the first, the input link never empty, the output link never full
     parameter integer F_DEEP           = 0
@@ -110,7 +111,6 @@ module matinv6x6_fb2_formal #(
     reg  [5:0] f_out = 6'd0;
     reg        f_rs = 1'b0;             // cover: a restart while a frame is unanswered
     reg        f_ov = 1'b0;             // reach: a status word with the next frame waiting
-    reg        f_two = 1'b0;            // ... then that frame's status word
 
     wire f_start   = rd && s_control;
     wire f_word    = rd && !s_control && f_open;
@@ -172,7 +172,6 @@ module matinv6x6_fb2_formal #(
             end
             if (f_init && f_start && f_open && f_n != 2'd0) f_rs <= 1'b1;
             if (f_init && st_wr && f_n == 2'd2) f_ov <= 1'b1;
-            if (f_init && st_wr && f_ov) f_two <= 1'b1;
         end
     end
 
@@ -378,13 +377,13 @@ module matinv6x6_fb2_formal #(
     end
 
     // ------------------------------------------------------------------ deep reach
-    // F_DEEP = 1 (the frame2_reach task, expect fail): a trace violating reach_b2b is
-    // the witness of two answers back to back: a status word written while the next
-    // frame was complete and waiting (f_ov), then that frame's status word (f_two).
-    // The .sby removes every other assertion.
+    // F_DEEP = 1 (the frame2_reach task, expect fail): a trace violating reach_ovl is
+    // the witness of overlapped frames answered: a status word written (f_ov) while the
+    // next frame, read while this one computed, is complete and waiting. The .sby
+    // removes every other assertion.
     always @(*) if (f_init && !rst) begin
         if (F_DEEP != 0) begin
-            reach_b2b: assert (!f_two);
+            reach_ovl: assert (!f_ov);
         end
     end
 

@@ -225,6 +225,15 @@ DEEP_MUTANTS = [
         deep=True,
     ),
     Mutant(
+        "matinv6x6:frame2_reach",
+        "hdl/matinv/matinv_frame_rx.v",
+        "assign s_read = s_exists && (ws_q != W_FULL);",
+        "assign s_read = s_exists && (ws_q != W_FULL) && (es_q != E_RUN);",
+        "two frame buffers: the next frame is not read while one computes (no overlap: "
+        "the link stalls for good once the first frame is replayed)",
+        deep=True,
+    ),
+    Mutant(
         "dwt_db5_pipeline:frame_reach",
         "hdl/dwt/dwt_frame.v",
         "end else if (ana_ok) begin",
