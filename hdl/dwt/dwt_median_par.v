@@ -245,8 +245,7 @@ module dwt_median_par #(
             k1_d    = count_w >> 1;
             z0_d    = count_w;
             z1_d    = count_w;
-            r0_d    = {C_BITS{1'b0}};
-            r1_d    = {C_BITS{1'b0}};
+            // r0, r1: no clear, the C_BITS + 2 decisions shift every old bit out
             step_d  = VB[SW-1:0] - 1'b1;
             busy_d  = 1'b1;
             first_d = 1'b1;

@@ -114,7 +114,16 @@ module dwt_threshold #(
     // ---------------------------------------------------------------- median
     wire [B:0]      med2;
     wire [C_RA-1:0] med_len   = C_LENS[lvl*C_RA +: C_RA];
-    wire [C_MW-1:0] med_count = med_len[C_MW-1:0];
+    // the median's count, registered: the level is set when its analysis starts and
+    // med_start comes after that pass has drained, so the register holds L_lvl by then
+    // (no table between the level and the median's start values)
+    reg  [C_MW-1:0] med_count_q;
+
+    always @(posedge clk) begin
+        if (adv) begin
+            med_count_q <= med_len[C_MW-1:0];
+        end
+    end
     // magnitudes truncated to 2 fraction bits
     wire [W-1:0]    load_abs  = med_word[W-1] ? -med_word : med_word;
 
@@ -132,7 +141,7 @@ module dwt_threshold #(
                 .load_idx(med_idx),
                 .load_mag(load_abs[W-2:F-2]),
                 .start(med_start),
-                .count(med_count),
+                .count(med_count_q),
                 .busy(med_busy),
                 .med2(med2)
             );
@@ -170,7 +179,7 @@ module dwt_threshold #(
                 .rd_valid(mag_v_q),
                 .rd_mag(mag_q),
                 .start(med_start),
-                .count(med_count),
+                .count(med_count_q),
                 .busy(med_busy),
                 .med2(med2)
             );
