@@ -291,9 +291,6 @@ module dwt_db5_pipeline_formal #(
             assert (dut.u_frame.levels_q <= C_MAX_LEVELS[2:0]);
         end
         if (fsm == S_DUMP) assert (dut.feed_idle && !dut.mac_busy);
-        // the pass starts are registers formed one clock earlier: they are the plan of
-        // the machine's present registers
-        assert (dut.u_frame.next_q == dut.u_frame.now);
     end
 
     // ------------------------------------------------------------------ covers

@@ -196,7 +196,7 @@ module dwt_db5_pipeline #(
     wire [C_MACS*HW-1:0] op_coef;
     wire [AW-1:0]   op_bias;
     wire [TW-1:0]   op_tag;
-    wire            mac_valid, mac_busy, mac_busy_next;
+    wire            mac_valid, mac_busy;
     wire [AW-1:0]   mac_acc;
     wire [TW-1:0]   mac_tag;
     wire            y_sat;
@@ -241,7 +241,7 @@ module dwt_db5_pipeline #(
         .med_start(med_start), .thr_issue(thr_issue),
         .start_lvl(start_lvl), .lvl(lvl), .levels(levels), .mode(mode),
         .pass_done(pass_done), .rd_idle(rd_idle), .med_busy(med_busy),
-        .mac_busy(mac_busy), .mac_busy_next(mac_busy_next), .out_sat(y_sat),
+        .mac_busy(mac_busy), .out_sat(y_sat),
         .st_push(st_push), .st_word(st_word)
     );
 
@@ -357,7 +357,7 @@ module dwt_db5_pipeline #(
         .in_valid(op_valid), .in_first(op_first), .in_last(op_last),
         .in_data(op_data), .in_coef(op_coef), .in_bias(op_bias), .in_tag(op_tag),
         .out_valid(mac_valid), .out_acc(mac_acc), .out_tag(mac_tag),
-        .busy(mac_busy), .busy_next(mac_busy_next)
+        .busy(mac_busy)
     );
 
 endmodule

@@ -37,8 +37,7 @@ module dwt_mac #(
     output wire                   out_valid,
     output wire [C_DW+C_CW-1:0]   out_acc,
     output wire [C_TW-1:0]        out_tag,
-    output wire                   busy,
-    output wire                   busy_next
+    output wire                   busy
 );
 
     initial begin
@@ -72,7 +71,6 @@ module dwt_mac #(
     wire [KW-1:0] kt;
     wire          vt;
     wire          vt_busy;
-    wire          vt_next;
     generate
         if (DL > 0) begin : g_delay
             reg [KW*DL-1:0] k_q;
@@ -99,16 +97,10 @@ module dwt_mac #(
             assign kt      = k_q[(DL-1)*KW +: KW];
             assign vt      = v_q[DL-1];
             assign vt_busy = |v_q;
-            if (DL > 1) begin : g_next
-                assign vt_next = |v_q[DL-2:0];
-            end else begin : g_next1
-                assign vt_next = 1'b0;
-            end
         end else begin : g_nodelay
             assign kt      = k2_q;
             assign vt      = v2_q;
             assign vt_busy = 1'b0;
-            assign vt_next = 1'b0;
         end
     endgenerate
 
@@ -146,7 +138,6 @@ module dwt_mac #(
     assign out_valid = v4_q;
     assign out_tag   = t4_q;
     assign busy      = v1_q || vp_q || v2_q || vt_busy || v3_q || v4_q;
-    assign busy_next = in_valid || v1_q || vp_q || v2_q || vt_next || vt || (v3_q && l3);
 
 endmodule
 /* verilator lint_on UNDRIVEN */

@@ -14,9 +14,9 @@
 //
 // Interface: the FSL slave side (s_read is already qualified with adv); the sample
 // write port and how many samples are in (smp_cnt; smp_all: all, or the frame was
-// truncated); pass starts (one cycle each, with the level in start_lvl; all registers)
-// and the frame's level, level count and mode; the parts' idle flags (and the MAC
-// array's busy flag of the next cycle); the status word for the output FIFO. Every register advances only when adv = 1.
+// truncated); pass starts (one cycle each, with the level in start_lvl) and the frame's
+// level, level count and mode; the parts' idle flags; the status word for the output
+// FIFO. Every register advances only when adv = 1.
 
 `resetall
 `timescale 1ns / 1ps
@@ -49,11 +49,11 @@ module dwt_frame #(
     output wire                    smp_all,      // no more will come for this frame
 
     // passes: starts, the level being started, the frame's fields
-    output wire                    ana_start,
-    output wire                    syn_start,
-    output wire                    dump_start,
-    output wire                    med_start,
-    output wire                    thr_issue,
+    output reg                     ana_start,
+    output reg                     syn_start,
+    output reg                     dump_start,
+    output reg                     med_start,
+    output reg                     thr_issue,
     output wire [2:0]              start_lvl,
     output wire [2:0]              lvl,
     output wire [2:0]              levels,
@@ -64,7 +64,6 @@ module dwt_frame #(
     input  wire                    rd_idle,      // the reader is idle (the dump is out)
     input  wire                    med_busy,
     input  wire                    mac_busy,
-    input  wire                    mac_busy_next, // mac_busy of the next cycle
     input  wire                    out_sat,      // an output sample saturated
 
     // status word
@@ -229,106 +228,43 @@ module dwt_frame #(
     reg             bad_q, bad_d;
     reg             trunc_q, trunc_d;
     reg             sat_q, sat_d;
+
+    wire thresholds = (mode_q == MODE_SOFT) || (mode_q == MODE_HARD);
+    // a good frame is taken one cycle after its header at the earliest, so that the
+    // frame's mode and levels (copied in S_STATUS and S_IDLE, one cycle before) are in
+    // place when its first pass starts; a lone frame's level-1 analysis waits for
+    // samples 0..7 anyway
+    wire rx_good    = rx_hold_q &&
+                      ((rx_q == R_RECV) || (rx_q == R_HELD && !rx_bad_q && !rx_trunc_q));
+    wire rx_fail    = (rx_q == R_HELD) && (rx_bad_q || rx_trunc_q);
     // a pass has drained: pass_done registered (off the path from the MAC array's
     // busy flag to the next pass' set-up; one cycle per pass), not in the cycle after a
-    // start (the register still holds the idle of the start cycle)
-    reg             pass_q, start_q;
-
-    // The pass starts and the level they start, as a function of the registers (and
-    // the MAC array's busy flag) they depend on: evaluated on the registers for the
-    // machine's own transitions, and on the values the registers load (mac_busy_next:
-    // the MAC array's busy flag of the next cycle) for the start outputs, which are
-    // registers of their own, formed one clock earlier (each start fans out to the
-    // set-up of a part: no logic in front of that fan-out). Returns {ana_start,
-    // syn_start, dump_start, med_start, thr_issue, the level after this cycle}.
-    //  - a good frame is taken one cycle after its header at the earliest, so that the
-    //    frame's mode and levels (copied in S_STATUS and S_IDLE, one cycle before) are
-    //    in place when its first pass starts; a lone frame's level-1 analysis waits for
-    //    samples 0..7 anyway;
-    //  - the level-1 analysis also needs its frame closed (it is: its last reads are of
-    //    the last sample, but this does not rely on it); a frame truncated during it
-    //    goes to its status word once that pass has drained.
-    localparam integer P_ANA = 7, P_SYN = 6, P_DUMP = 5, P_MED = 4, P_THR = 3;
-
-    function [7:0] plan(input [3:0] st, input [2:0] lv, input [2:0] lvs, input [1:0] md,
-                        input pass, input started, input [1:0] rx, input hold,
-                        input rbad, input rtrunc, input mbusy);
-        reg pass_ok, ana_ok, good, thr;
-        begin
-            pass_ok = pass && !started;
-            ana_ok  = pass_ok && !((lv == 3'd1) && (rx != R_HELD));
-            good    = hold && ((rx == R_RECV) || (rx == R_HELD && !rbad && !rtrunc));
-            thr     = (md == MODE_SOFT) || (md == MODE_HARD);
-            plan    = {5'b00000, lv};
-            case (st)
-                S_IDLE: begin
-                    // the samples may still be arriving: the reader waits for each
-                    if (good) begin
-                        plan = {5'b10000, 3'd1};
-                    end
-                end
-                S_ANA: begin
-                    if (ana_ok && !((lv == 3'd1) && rtrunc)) begin
-                        if (thr) begin
-                            plan[P_MED] = 1'b1;
-                        end else if (lv != lvs) begin
-                            plan = {5'b10000, lv + 3'd1};
-                        end else if (md == MODE_COEF) begin
-                            plan[P_DUMP] = 1'b1;
-                        end else begin
-                            plan[P_SYN] = 1'b1;
-                        end
-                    end
-                end
-                S_THR: begin
-                    // T_lvl enters the MAC array while the next pass fills its window
-                    // (no MAC work for 10 words); the synthesis needs T_J written first
-                    plan[P_THR] = 1'b1;
-                    if (lv != lvs) begin
-                        plan = {5'b10001, lv + 3'd1};
-                    end
-                end
-                S_THRW: begin
-                    if (!mbusy) begin
-                        plan[P_SYN] = 1'b1;
-                    end
-                end
-                S_SYN: begin
-                    if (pass_ok && (lv != 3'd1)) begin
-                        plan = {5'b01000, lv - 3'd1};
-                    end
-                end
-                default: begin
-                    plan = {5'b00000, lv};
-                end
-            endcase
-        end
-    endfunction
-
-    wire [7:0] now = plan(state_q, lvl_q, levels_q, mode_q, pass_q, start_q, rx_q, rx_hold_q,
-                          rx_bad_q, rx_trunc_q, mac_busy);
-    wire       ana_go  = now[P_ANA];
-    wire       syn_go  = now[P_SYN];
-    wire       dump_go = now[P_DUMP];
-    wire       med_go  = now[P_MED];
-    wire       thr_go  = now[P_THR];
-    wire       rx_fail = (rx_q == R_HELD) && (rx_bad_q || rx_trunc_q);
+    // start (the register still holds the idle of the start cycle); the level-1
+    // analysis also needs its frame closed (it is: its last reads are of the last
+    // sample, but this does not rely on it)
+    reg  pass_q, start_q;
+    wire pass_ok    = pass_q && !start_q;
+    wire ana_ok     = pass_ok && !((lvl_q == 3'd1) && (rx_q != R_HELD));
     // the level-1 analysis has drained: the input buffer is free
-    wire       a1_done = (state_q == S_ANA) && pass_q && !start_q && (lvl_q == 3'd1) &&
-                         (rx_q == R_HELD);
+    wire a1_done    = (state_q == S_ANA) && ana_ok && (lvl_q == 3'd1);
 
     always @* begin
         state_d    = state_q;
-        lvl_d      = now[2:0];
+        lvl_d      = lvl_q;
         levels_d   = levels_q;
         mode_d     = mode_q;
         tag_d      = tag_q;
         bad_d      = bad_q;
         trunc_d    = trunc_q;
         sat_d      = sat_q;
+        ana_start  = 1'b0;
+        syn_start  = 1'b0;
+        dump_start = 1'b0;
+        med_start  = 1'b0;
+        thr_issue  = 1'b0;
         rx_free    = 1'b0;
         // the frame's mode and levels follow the receiver's header between frames (in
-        // place before the frame's first pass starts, see plan)
+        // place before the frame's first pass starts, see rx_good)
         if (state_q == S_IDLE || state_q == S_STATUS) begin
             levels_d = rx_levels_q;
             mode_d   = rx_mode_q;
@@ -339,8 +275,11 @@ module dwt_frame #(
                 bad_d   = rx_bad_q;
                 trunc_d = rx_trunc_q;
                 sat_d   = rx_sat_q;
-                if (ana_go) begin
-                    state_d = S_ANA;
+                if (rx_good) begin
+                    // the samples may still be arriving: the reader waits for each
+                    lvl_d     = 3'd1;
+                    ana_start = 1'b1;
+                    state_d   = S_ANA;
                 end else if (rx_fail) begin
                     rx_free = 1'b1;
                     state_d = S_STATUS;
@@ -354,12 +293,20 @@ module dwt_frame #(
                 end
                 if (a1_done && rx_trunc_q) begin
                     state_d = S_STATUS;
-                end else if (med_go) begin
-                    state_d = S_MEDW;
-                end else if (dump_go) begin
-                    state_d = S_DUMP;
-                end else if (syn_go) begin
-                    state_d = S_SYN;
+                end else if (ana_ok) begin
+                    if (thresholds) begin
+                        med_start = 1'b1;
+                        state_d   = S_MEDW;
+                    end else if (lvl_q != levels_q) begin
+                        lvl_d     = lvl_q + 1'b1;
+                        ana_start = 1'b1;
+                    end else if (mode_q == MODE_COEF) begin
+                        dump_start = 1'b1;
+                        state_d    = S_DUMP;
+                    end else begin
+                        syn_start = 1'b1;
+                        state_d   = S_SYN;
+                    end
                 end
             end
             S_MEDW: begin
@@ -368,16 +315,31 @@ module dwt_frame #(
                 end
             end
             S_THR: begin
-                state_d = ana_go ? S_ANA : S_THRW;
+                // T_lvl enters the MAC array while the next pass fills its window (no
+                // MAC work for 10 words); the synthesis needs T_J written first
+                thr_issue = 1'b1;
+                if (lvl_q != levels_q) begin
+                    lvl_d     = lvl_q + 1'b1;
+                    ana_start = 1'b1;
+                    state_d   = S_ANA;
+                end else begin
+                    state_d = S_THRW;
+                end
             end
             S_THRW: begin
-                if (syn_go) begin
-                    state_d = S_SYN;
+                if (!mac_busy) begin
+                    syn_start = 1'b1;
+                    state_d   = S_SYN;
                 end
             end
             S_SYN: begin
-                if (pass_q && !start_q && (lvl_q == 3'd1)) begin
-                    state_d = S_STATUS;
+                if (pass_ok) begin
+                    if (lvl_q != 3'd1) begin
+                        lvl_d     = lvl_q - 1'b1;
+                        syn_start = 1'b1;
+                    end else begin
+                        state_d = S_STATUS;
+                    end
                 end
             end
             S_DUMP: begin
@@ -424,37 +386,24 @@ module dwt_frame #(
         end
     end
 
-    // the start outputs: plan of the next cycle, from the values the registers load
-    wire       start_any = ana_go || syn_go || dump_go || med_go || thr_go;
-    wire [7:0] next = plan(state_d, lvl_d, levels_d, mode_d, pass_done, start_any, rx_d,
-                           rx_q != R_IDLE, rx_bad_d, rx_trunc_d, mac_busy_next);
-    reg  [7:0] next_q;
-
     always @(posedge clk) begin
         if (rst) begin
             pass_q  <= 1'b0;
             start_q <= 1'b0;
-            next_q  <= 8'd0;
         end else if (adv) begin
             pass_q  <= pass_done;
-            start_q <= start_any;
-            next_q  <= next;
+            start_q <= ana_start || syn_start || dump_start || med_start || thr_issue;
         end
     end
 
-    assign ana_start  = next_q[P_ANA];
-    assign syn_start  = next_q[P_SYN];
-    assign dump_start = next_q[P_DUMP];
-    assign med_start  = next_q[P_MED];
-    assign thr_issue  = next_q[P_THR];
-    assign start_lvl  = next_q[2:0];
-    assign st_push    = (state_q == S_STATUS);
-    assign s_read     = read_word && adv;
-    assign smp_cnt    = cnt_q;
-    assign smp_all    = (rx_q == R_HELD);
-    assign lvl        = lvl_q;
-    assign levels     = levels_q;
-    assign mode       = mode_q;
+    assign st_push   = (state_q == S_STATUS);
+    assign s_read    = read_word && adv;
+    assign start_lvl = lvl_d;
+    assign smp_cnt   = cnt_q;
+    assign smp_all   = (rx_q == R_HELD);
+    assign lvl       = lvl_q;
+    assign levels    = levels_q;
+    assign mode      = mode_q;
 
 endmodule
 

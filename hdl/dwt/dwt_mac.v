@@ -48,10 +48,8 @@ module dwt_mac #(
     output wire                   out_valid,
     output wire [C_DW+C_CW-1:0]   out_acc,
     output wire [C_TW-1:0]        out_tag,
-    // an operation is somewhere in the pipeline; and so in the next cycle (from the
-    // valid bits' next values)
-    output wire                   busy,
-    output wire                   busy_next
+    // an operation is somewhere in the pipeline
+    output wire                   busy
 );
 
     initial begin
@@ -162,7 +160,6 @@ module dwt_mac #(
     wire [KW-1:0] kt;
     wire          vt;
     wire          vt_busy;
-    wire          vt_next;              // a valid bit of the delay line but its last
     generate
         if (DL > 0) begin : g_delay
             reg [KW*DL-1:0] k_q;
@@ -189,16 +186,10 @@ module dwt_mac #(
             assign kt      = k_q[(DL-1)*KW +: KW];
             assign vt      = v_q[DL-1];
             assign vt_busy = |v_q;
-            if (DL > 1) begin : g_next
-                assign vt_next = |v_q[DL-2:0];
-            end else begin : g_next1
-                assign vt_next = 1'b0;
-            end
         end else begin : g_nodelay
             assign kt      = k2_q;
             assign vt      = v2_q;
             assign vt_busy = 1'b0;
-            assign vt_next = 1'b0;
         end
     endgenerate
 
@@ -258,8 +249,6 @@ module dwt_mac #(
     assign out_acc    = acc_q;
     assign out_tag    = t4_q;
     assign busy       = v1_q || vp_q || v2_q || vt_busy || v3_q || v4_q;
-    assign busy_next  = in_valid || v1_q || vp_q || v2_q || vt_next || vt ||
-                        (v3_q && l3);
 
 endmodule
 
