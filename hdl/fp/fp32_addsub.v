@@ -102,14 +102,18 @@ module fp32_addsub #(
     wire [22:0] a_y      = a_swap ? in_a[22:0] : in_b[22:0];
     wire        a_x_sign = a_swap ? b_sign : a_sign;
     // exponents with subnormals at 1 (ex >= ey after the swap); both differences are
-    // computed before the swap is known (no saturation: the shifts below take all 8 bits)
+    // computed before the swap is known, each saturated at 31 (a shift of 26 or more
+    // moves everything into the sticky bit: 5 bits of shift amount instead of 8, which
+    // the Spartan-3 mapping of the alignment shifter pays for in wide multiplexers)
     wire        a_a_zero = (a_exp == 8'd0);
     wire        a_b_zero = (b_exp == 8'd0);
     wire [7:0]  a_ea = {a_exp[7:1], a_exp[0] | a_a_zero};
     wire [7:0]  a_eb = {b_exp[7:1], b_exp[0] | a_b_zero};
     wire [7:0]  a_d_ab = a_ea - a_eb;
     wire [7:0]  a_d_ba = a_eb - a_ea;
-    wire [7:0]  a_shr  = a_swap ? a_d_ba : a_d_ab;
+    wire [4:0]  a_s_ab = a_d_ab[4:0] | {5{|a_d_ab[7:5]}};
+    wire [4:0]  a_s_ba = a_d_ba[4:0] | {5{|a_d_ba[7:5]}};
+    wire [4:0]  a_shr  = a_swap ? a_s_ba : a_s_ab;
     wire [7:0]  a_ex   = a_swap ? a_eb : a_ea;
     wire        a_ex_zero = a_swap ? a_b_zero : a_a_zero;
     wire        a_ey_zero = a_swap ? a_a_zero : a_b_zero;
@@ -117,7 +121,7 @@ module fp32_addsub #(
     wire [23:0] a_my = {!a_ey_zero, a_y[22:0]};
 
     // ------------------------------------------------ A -> B (optional register)
-    localparam integer WA = 6 + 8 + 8 + 24 + 24;
+    localparam integer WA = 6 + 8 + 5 + 24 + 24;
     wire [WA-1:0] sa_d = {a_spec_nan, a_spec_inv, a_spec_inf, a_inf_sign, a_x_sign,
                           a_eff_sub, a_ex, a_shr, a_mx, a_my};
     wire [WA-1:0] sa;
@@ -126,14 +130,14 @@ module fp32_addsub #(
         .clk(clk), .in_d(sa_d), .out_q(sa));
 
     wire [5:0]  b_pass    = sa[WA-1 -: 6];       // {nan, inv, inf, inf sign, x sign, eff sub}
-    wire [7:0]  b_ex      = sa[56 +: 8];
-    wire [7:0]  b_shr     = sa[48 +: 8];
+    wire [7:0]  b_ex      = sa[53 +: 8];
+    wire [4:0]  b_shr     = sa[48 +: 5];
     wire [23:0] b_mx      = sa[24 +: 24];
     wire [23:0] b_my      = sa[0 +: 24];
 
     // ---------------------------------------------------------------- B: align
-    // {my, guard, round} shifted right by the exponent difference (0 .. 254); 26 and
-    // more: everything goes to the sticky bit
+    // {my, guard, round} shifted right by the exponent difference (saturated at 31); 26
+    // and more: everything goes to the sticky bit
     wire [25:0] b_y26   = {b_my, 2'b00};
     wire [25:0] b_ys    = b_y26 >> b_shr;
     wire [25:0] b_mask  = ~({26{1'b1}} << b_shr);
