@@ -90,7 +90,6 @@ module fp32_mul #(
     wire               b_sign, b_zero, b_inf, b_nan, b_snan;
     wire [23:0]        a_raw, b_raw;
     wire signed [9:0]  a_e, b_e;
-    wire [4:0]         a_lz_a, a_lz_b;
 
     // both as stored (a subnormal's exponent is 1); s is normalised by a_lz in A2
     fp32_unpack #(.C_NORMALISE(0)) u_unpack_a (
@@ -99,12 +98,13 @@ module fp32_mul #(
     fp32_unpack #(.C_NORMALISE(0)) u_unpack_b (
         .in_word(in_b), .out_sign(b_sign), .out_zero(b_zero), .out_inf(b_inf),
         .out_nan(b_nan), .out_snan(b_snan), .out_sig(b_raw), .out_exp(b_e));
-    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_a (.in_data(a_raw), .out_count(a_lz_a));
-    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc_b (.in_data(b_raw), .out_count(a_lz_b));
-
     wire [23:0] a_sig  = a_subnormal ? a_raw : b_raw;
     wire [23:0] b_norm = a_subnormal ? b_raw : a_raw;
-    wire [4:0]  a_lz   = a_subnormal ? a_lz_a : a_lz_b;
+    wire [4:0]  a_lz;
+
+    // the count of the selected significand (one counter: counting both operands and
+    // selecting the count maps to about 140 more Spartan-3 LUTs)
+    lzc #(.C_WIDTH(24), .C_COUNT_WIDTH(5)) u_lzc (.in_data(a_sig), .out_count(a_lz));
 
     // biased exponent of the product if its MSB is at bit 47, before the count
     wire signed [10:0] a_e1 = $signed({a_e[9], a_e}) + $signed({b_e[9], b_e}) - 11'sd126;
