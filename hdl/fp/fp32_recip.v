@@ -91,6 +91,12 @@ module fp32_recip #(
     wire        x_sub  = (x_e == 8'h00) && (x_f != 23'd0);
     // a subnormal below 2^-128: the reciprocal overflows
     wire        x_huge = x_sub && (x_f[22:21] == 2'b00);
+    // a subnormal result ((2/M) * 2^-127 for x_e = 253, * 2^-128 for 254): the
+    // recurrence starts from its dividend shifted right by 1 or 2, so that its quotient
+    // comes out aligned to the subnormal fraction (the rounding then takes the same bits
+    // in every case); the bits shifted out of the bottom are the remainder's (sticky)
+    wire [24:0] r_init = ((HALF != 0) ? 25'h080_0000 : 25'h100_0000) >>
+                         {(x_e >= 8'd254), (x_e == 8'd253)};
 
     // significand M * 2^23 (leading one at bit 23); M == 1 is exact
     reg  [23:0] d_m;
@@ -117,6 +123,9 @@ module fp32_recip #(
 
     // ---------------------------------------------------------------- control
     reg          busy_q;
+    // !busy_q in a flip-flop of its own: the operand registers' enable (an inverted
+    // enable costs an inverter per flip-flop in the Spartan-3 mapping)
+    reg          idle_q;
     reg [CW-1:0] count_q;       // iterations done
     reg          round_q;       // the last iteration is done: round and pack next edge
     reg          pack_q;        // PACK_REG = 1: the rounding decision is registered
@@ -128,6 +137,7 @@ module fp32_recip #(
     always @(posedge clk) begin
         if (rst) begin
             busy_q      <= 1'b0;
+            idle_q      <= 1'b1;
             count_q     <= {CW{1'b0}};
             round_q     <= 1'b0;
             pack_q      <= 1'b0;
@@ -138,11 +148,13 @@ module fp32_recip #(
             out_valid_q <= (PACK_REG != 0) ? pack_q : round_q;
             if (accept) begin
                 busy_q  <= 1'b1;
+                idle_q  <= 1'b0;
                 count_q <= {CW{1'b0}};
             end else if (busy_q) begin
                 count_q <= count_q + 1'b1;
                 if (count_q == LAST - 1'b1) begin
                     busy_q <= 1'b0;
+                    idle_q <= 1'b1;
                 end
             end
         end
@@ -173,7 +185,7 @@ module fp32_recip #(
     always @* begin : multiples
         integer j;
         mo_d = mo_q;
-        if (!busy_q) begin
+        if (idle_q) begin
             mo_d[0 +: MW] = dm;
             for (j = 1; j < NO; j = j + 1) begin
                 case (j)
@@ -195,11 +207,11 @@ module fp32_recip #(
 
     // the operand registers load in every idle clock (the clock of an acceptance among
     // them; in the others nothing reads them but the rounding, whose inputs are taken
-    // at the same edge): their enable is busy_q, not in_valid
+    // at the same edge): their enable is idle_q (= !busy_q), not in_valid
     always @(posedge clk) begin
         mo_q <= mo_d;
-        if (!busy_q) begin
-            r_q     <= (HALF != 0) ? 25'h080_0000 : 25'h100_0000;     // 1.0 or 2.0
+        if (idle_q) begin
+            r_q     <= r_init;      // 1.0 or 2.0 (0.5, 0.25: subnormal result)
             s_q     <= x_s;
             b_q     <= d_b;
             exact_q <= d_exact;
@@ -230,26 +242,17 @@ module fp32_recip #(
     reg  [4:0]  ov_flg;
 
     always @* begin
-        // normal result: fraction f1..f23, guard f24
-        pre    = {b_q[7:0], q_w[NQ-2 -: 23]};
+        // fraction f1..f23, guard f24; a subnormal result's quotient starts 1 or 2 bits
+        // lower (r_init): the same bits are its fraction 0 q0 f1..f22 or 0 0 q0 f1..f21
+        pre    = {(b_q == 10'd0 || b_q[9]) ? 8'd0 : b_q[7:0], q_w[NQ-2 -: 23]};
         guard  = q_w[NQ-25];
         sticky = (|q_w[NQ-26:0]) || sticky_r;
-        if (b_q == 10'd0) begin
-            // (2/M) * 2^-127: fraction q0 f1..f22, guard f23
-            pre    = {8'd0, q_w[NQ-1 -: 23]};
-            guard  = q_w[NQ-24];
-            sticky = (|q_w[NQ-25:0]) || sticky_r;
-        end else if (b_q[9]) begin
-            // (2/M) * 2^-128: fraction 0 q0 f1..f21, guard f22
-            pre    = {9'd0, q_w[NQ-1 -: 22]};
-            guard  = q_w[NQ-23];
-            sticky = (|q_w[NQ-24:0]) || sticky_r;
-        end
         // tiny after rounding: below 2^-126 even if the exponent were unbounded, i.e.
-        // not (2/M) * 2^-127 rounding up to 2^-126 at 24 bits
+        // not (2/M) * 2^-127 rounding up to 2^-126 at 24 bits (q0 f1..f23 all ones, its
+        // guard f24 set and f23 or a lower bit set: q_w one bit down)
         tiny = (b_q == 10'd0 || b_q[9]) && (guard || sticky) &&
-               !(b_q == 10'd0 && (&q_w[NQ-2 -: 23]) && q_w[NQ-25] &&
-                 ((|q_w[NQ-26:0]) || sticky_r || q_w[NQ-24]));
+               !(b_q == 10'd0 && (&q_w[NQ-3 -: 23]) && q_w[NQ-26] &&
+                 ((|q_w[NQ-27:0]) || sticky_r || q_w[NQ-25]));
         // M = 1: 1/x = 2^(-E) exactly, biased exponent b + 1
         ov     = exact_q;
         ov_res = (b_q == 10'd254) ? {s_q, 8'hFF, 23'd0} :

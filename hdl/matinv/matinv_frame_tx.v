@@ -115,7 +115,10 @@ module matinv_frame_tx #(
     reg           s2_q, s2_d;
     reg  [LW-1:0] l2_q, l2_d;
     reg  [32*L-1:0] rd0_q;             // memory 0's word, registered
-    // ---- the output queue: QD words, the head drives the link
+    // ---- the output queue: QD words, the head drives the link. Its words are LUT RAM
+    // (a write port and the head's asynchronous read): a 4:1 multiplexer of registers
+    // costs the Spartan-3 mapping twice the LUTs of RAM16X1D
+    (* ram_style = "distributed" *)
     reg  [31:0]   qd_q [0:QD-1];
     reg  [QD-1:0] qc_q;                // control bit of each entry
     reg  [QW-1:0] wp_q, wp_d;
