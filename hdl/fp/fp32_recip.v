@@ -22,10 +22,11 @@
 // ceil(27 / C_RADIX_BITS) iteration clocks of a restoring recurrence (fp_div_step:
 // C_RADIX_BITS quotient bits per clock from 2^C_RADIX_BITS - 1 subtractions in
 // parallel, one carry chain per clock at every radix) giving the quotient to NQ = 27
-// or 28 bits (integer bit, 23 fraction bits, up to 2 more for a subnormal result, the
-// guard bit) and the remainder (sticky), then one clock to round and pack (C_LATENCY
-// = IT + 2) or two (IT + 3: a register between the rounding decision and the
-// increment).
+// or 28 bits (integer bit, 23 fraction bits, the guard bit, 2 more into the sticky bit;
+// a subnormal result's recurrence starts from its dividend shifted right by 1 or 2, so
+// its fraction is the same quotient bits) and the remainder (sticky), then one clock
+// to round and pack (C_LATENCY = IT + 2) or two (IT + 3: a register between the
+// rounding decision and the increment).
 //   C_RADIX_BITS  iterations  C_LATENCY  operations accepted
 //        1            27        29, 30    one every 28 clocks
 //        2            14        16, 17    one every 15 clocks
