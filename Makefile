@@ -24,6 +24,9 @@ export SIM WAVES
 
 STAMP  := $(VENV)/.setup-stamp
 PYTEST := $(VENV)/bin/python -m pytest
+# the suite on JOBS xdist workers, one item at a time each, longest first (conftest.py):
+# a long item started last would leave the other core idle
+PYTEST_N = $(PYTEST) -n $(JOBS) --maxschedchunk 1
 
 .PHONY: setup sim lint test formal formal-deep nav latency area timing system report clean
 
@@ -36,7 +39,7 @@ $(STAMP): requirements.txt pyproject.toml tools/setup.sh
 # the whole suite: lint, every bench and software test, then the formal proofs (about
 # 40 s on an idle 2-core machine)
 sim: lint
-	$(PYTEST) -n $(JOBS) $(ARGS)
+	$(PYTEST_N) $(ARGS)
 	$(FORMAL_PROOFS)
 	$(FORMAL_MUTATIONS)
 
@@ -44,7 +47,7 @@ lint: setup
 	bash tools/lint.sh
 
 test: setup
-	$(PYTEST) -n $(JOBS) $(ARGS)
+	$(PYTEST_N) $(ARGS)
 
 # Formal proofs (formal/*.sby: k-induction + cover, 2 at a time), then the mutation test
 # that each proof catches its injected bug (formal/test_formal.py)
@@ -69,7 +72,7 @@ nav: setup
 
 # Studies: cycle counts measured in simulation, Yosys area, the generated report
 latency: setup
-	$(PYTEST) -n $(JOBS) -m latency -q $(ARGS)
+	$(PYTEST_N) -m latency -q $(ARGS)
 	$(VENV)/bin/ncu latency
 
 area: setup

@@ -7,6 +7,8 @@ HDL, from the per-core manifests (ncu.manifest; no file list here):
         iverilog -g2005 -Wall
   - every bench wrapper (the toplevel of each `sim*` target) the same way.
 Python: `ruff check`, `ruff format --check` over the repository, mypy over sw/ncu.
+The runs are independent: they run side by side, one per CPU (LINT_JOBS overrides), and
+their messages are printed in the order above.
 
 Usage: python tools/lint.py [--hdl-only | --python-only]
 """
@@ -14,8 +16,11 @@ Usage: python tools/lint.py [--hdl-only | --python-only]
 from __future__ import annotations
 
 import argparse
+import os
 import subprocess
 import sys
+from collections.abc import Callable
+from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
 
 from ncu import manifest
@@ -56,46 +61,68 @@ def hdl_jobs() -> list[tuple[str, str, list[Path], list[Path]]]:
     return jobs
 
 
-def lint_hdl() -> int:
-    failures = 0
+def _jobs() -> int:
+    return max(1, int(os.environ.get("LINT_JOBS", "0")) or os.cpu_count() or 1)
+
+
+def lint_hdl(pool: ThreadPoolExecutor) -> Callable[[], int]:
+    """Start every HDL lint run on `pool`; the returned function prints their messages
+    in order and gives the number of failing runs."""
     jobs = hdl_jobs()
-    seen: set[str] = set()
+    runs: list[tuple[str, str, Future[str]]] = []
+    seen: set[tuple[str, str]] = set()
     for label, top, verilog, vlt in jobs:
         if (label, top) in seen:
             continue
-        seen.add((label, top))  # type: ignore[arg-type]
+        seen.add((label, top))
         files = [str(p) for p in verilog]
         for tool, cmd in (
             ("verilator", [*VERILATOR, "--top-module", top, *map(str, vlt), *files]),
             ("iverilog", [*IVERILOG, "-s", top, *files]),
         ):
-            out = _run(cmd)
+            runs.append((tool, label, pool.submit(_run, cmd)))
+
+    def report() -> int:
+        failures = 0
+        for tool, label, run in runs:
+            out = run.result()
             if out:
                 print(f"{tool}: {label}\n{out}")
                 failures += 1
-    if not jobs:
-        print("lint: no HDL found in the manifests", file=sys.stderr)
-        return 1
-    if failures == 0:
-        print(f"lint: {len(seen)} HDL modules and bench wrappers, 0 warnings")
-    return failures
+        if not jobs:
+            print("lint: no HDL found in the manifests", file=sys.stderr)
+            return 1
+        if failures == 0:
+            print(f"lint: {len(seen)} HDL modules and bench wrappers, 0 warnings")
+        return failures
+
+    return report
 
 
-def lint_python() -> int:
-    failures = 0
+def lint_python(pool: ThreadPoolExecutor) -> Callable[[], int]:
+    """Start the Python gates on `pool` (as lint_hdl)."""
     py = sys.executable
-    for label, cmd in (
-        ("ruff check", [py, "-m", "ruff", "check", "--quiet", "."]),
-        ("ruff format", [py, "-m", "ruff", "format", "--check", "--quiet", "."]),
-        ("mypy", [py, "-m", "mypy", "--no-error-summary", "sw/ncu"]),
-    ):
-        out = _run(cmd)
-        if out:
-            print(f"{label}:\n{out}")
-            failures += 1
-    if failures == 0:
-        print("lint: ruff check, ruff format --check and mypy sw/ncu clean")
-    return failures
+    runs = [
+        (label, pool.submit(_run, cmd))
+        for label, cmd in (
+            ("ruff check", [py, "-m", "ruff", "check", "--quiet", "."]),
+            ("ruff format", [py, "-m", "ruff", "format", "--check", "--quiet", "."]),
+            ("mypy", [py, "-m", "mypy", "--no-error-summary", "sw/ncu"]),
+        )
+    ]
+
+    def report() -> int:
+        failures = 0
+        for label, run in runs:
+            out = run.result()
+            if out:
+                print(f"{label}:\n{out}")
+                failures += 1
+        if failures == 0:
+            print("lint: ruff check, ruff format --check and mypy sw/ncu clean")
+        return failures
+
+    return report
 
 
 def main() -> int:
@@ -104,11 +131,12 @@ def main() -> int:
     group.add_argument("--hdl-only", action="store_true")
     group.add_argument("--python-only", action="store_true")
     args = ap.parse_args()
-    failures = 0
-    if not args.python_only:
-        failures += lint_hdl()
-    if not args.hdl_only:
-        failures += lint_python()
+    with ThreadPoolExecutor(max_workers=_jobs()) as pool:
+        # the Python gates start first (mypy is the longest run: it overlaps the HDL ones)
+        reports = [] if args.hdl_only else [lint_python(pool)]
+        if not args.python_only:
+            reports.insert(0, lint_hdl(pool))
+        failures = sum(report() for report in reports)
     return 1 if failures else 0
 
 
