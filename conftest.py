@@ -70,7 +70,8 @@ def _estimate(item: pytest.Item, cached: dict[str, float]) -> float:
 def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
     """Longest first (after every conftest has deselected what it deselects). Every
     xdist worker sorts the same items by the same cache file, so they agree."""
-    cached = config.cache.get(CACHE_KEY, {}) if config.cache is not None else {}
+    cache = getattr(config, "cache", None)  # None with -p no:cacheprovider
+    cached = cache.get(CACHE_KEY, {}) if cache is not None else {}
     order = {id(item): k for k, item in enumerate(items)}
     items.sort(key=lambda item: (-_estimate(item, cached), order[id(item)]))
 
@@ -104,11 +105,12 @@ def _call_reports(terminalreporter) -> list:
 
 def pytest_terminal_summary(terminalreporter, config: pytest.Config) -> None:
     reports = _call_reports(terminalreporter)
-    if config.cache is not None and not hasattr(config, "workerinput") and reports:
+    cache = getattr(config, "cache", None)
+    if cache is not None and not hasattr(config, "workerinput") and reports:
         # merge: a run of a few items keeps what the cache knows of the others
-        cached = config.cache.get(CACHE_KEY, {})
+        cached = cache.get(CACHE_KEY, {})
         cached.update({r.nodeid: round(r.duration, 2) for r in reports})
-        config.cache.set(CACHE_KEY, cached)
+        cache.set(CACHE_KEY, cached)
     n = config.getoption("cpu_durations", None)
     if n is None:
         return

@@ -15,7 +15,9 @@ cocotb tests (one simulation per pytest function and core configuration):
   results. Each category is classified by exact rational arithmetic
   (`ncu.fp32.rounding_class`) and must occur.
 - random_bulk: FP_VECTORS vectors per operation (default 100,000 for the default
-  configuration of each core, a tenth of that, at least 10,000, for the others): a mix
+  configuration of each core, a tenth of that, at least 10,000, for the others; for
+  the divider's others a twentieth, at least 5,000: each of its operations takes 8 to
+  30 clocks, and these variants only move its registers): a mix
   of uniform bit patterns, nearly equal exponents (massive cancellation), results near
   the underflow and the overflow thresholds, subnormal operands, short significands
   (exact results), special operands; random issue gaps. Each kind of outcome (subnormal
@@ -713,9 +715,14 @@ def _id(cfg: dict) -> str:
 
 
 def _vectors(cfg: dict) -> int:
+    """random_bulk's vectors per operation (see the module's docstring). The divider's
+    latency variants take 5,000: every outcome class still makes up more than 0.5 % of
+    them (at least 165 vectors of its thinnest class, overflow, with these seeds)."""
     n = int(os.environ.get("FP_VECTORS", "100000"))
     if "FP_VECTORS" in os.environ or cfg["C_LATENCY"] == DEFAULT_LATENCY[cfg["C_OP"]]:
         return n
+    if cfg["C_OP"] == 2:
+        return max(5000, n // 20)
     return max(10000, n // 10)
 
 

@@ -20,8 +20,9 @@ Every configuration C_PIVOT x C_LANES in CONFIGS runs these tests (plus the fp l
 variants in LATENCY_VARIANTS); `latency` measures exact cycle counts for `make latency` in
 every configuration of the study (STUDY_CONFIGS in sw/ncu/studies/cores/matinv.py).
 MATINV_FRAMES (default 12) scales the random frames per test (frames: 4 traffic patterns x
-MATINV_FRAMES, innovation: 2 x MATINV_FRAMES; truncated: every cut position 1..35 unstalled,
-then MATINV_FRAMES / 2 random ones under idle), e.g.
+MATINV_FRAMES, innovation: 2 x MATINV_FRAMES; truncated: every cut position 1..35 unstalled
+(some of them in some configurations, see test_matinv), then MATINV_FRAMES / 2 random ones
+under idle), e.g.
 `MATINV_FRAMES=200 make test ARGS=sim/test_matinv.py` for a long run (also SIM=verilator).
 """
 
@@ -56,6 +57,8 @@ FRAMES = int(os.environ.get("MATINV_FRAMES", "12"))
 # innovation covariances of the recorded drive replayed through the core (kalman_replay)
 KALMAN_FRAMES = int(os.environ.get("MATINV_KALMAN_FRAMES", "120"))
 FRAME_BOUND = 3000  # clocks one frame may take, unstalled, before a test fails
+# truncated's unstalled cut positions: every one by default (see test_matinv)
+CUTS = [int(c) for c in os.environ.get("MATINV_CUTS", ",".join(map(str, range(1, 36)))).split(",")]
 R_EARTH = 6378137.0
 
 SCALED_ERR_MAX = {0: 1e-6, 1: 5e-5}  # innovation covariances, by C_PIVOT
@@ -473,14 +476,29 @@ async def truncated(dut) -> None:
     rng = np.random.default_rng(cocotb.RANDOM_SEED)
     await tb.reset()
     frames_sent = 0
-    # a partial frame of every length 1..35, unstalled (so the restart hits every input
-    # position and the state of the work started for it at a known time), each followed
-    # by a good frame: one discard each
-    for cut in range(1, 36):
+    # a partial frame of every length 1..35 (MATINV_CUTS: some of them), unstalled (so
+    # the restart hits every input position and the state of the work started for it at
+    # a known time), each followed by a good frame: one discard each
+    starts = 0
+
+    async def count_starts() -> None:
+        nonlocal starts
+        while True:
+            await RisingEdge(dut.u_kernel.kill)
+            starts += 1
+
+    counter = cocotb.start_soon(count_starts())
+    for cut in CUTS:
         tb.source.send_nowait(frame_words(general(rng, dominant=True))[:cut])
         tb.send_frame("general_dd", general(rng, dominant=True), discards=1)
         frames_sent += 1
     await tb.finish(frames_sent, slack=2.0)
+    counter.cancel()
+    if harness.param("C_FRAME_BUFFERS") == 2:
+        # the first partial frame meets an idle kernel and starts (a one-word one: its
+        # start and the good frame's are one pulse); every later one is discarded in
+        # the input buffer while the kernel computes the frame before it (test_matinv)
+        assert starts == len(CUTS) + (CUTS[0] != 1), f"{starts} frame starts"
     # the same under random input idle, at random positions
     tb.new_scoreboard()
     tb.sink.clear()
@@ -953,9 +971,10 @@ OVERLAP_CONFIGS = [
     {"C_PIVOT": 1, "C_LANES": 2},
     {"C_PIVOT": 0, "C_LANES": 6, "C_FRAME_BUFFERS": 1},
 ]
-# other arithmetic: the shortest and longest fp pipelines, and the general fp32_div
+# other arithmetic: the shortest and longest fp pipelines, and the general fp32_div.
+# (Not the matrix in LUT RAM, C_MEM_STYLE = 2: ram_sdp's C_MEM_STYLE only chooses a
+# synthesis attribute, so the simulated RTL is CONFIGS' own; its latency is measured.)
 LATENCY_VARIANTS = [
-    {"C_PIVOT": 0, "C_LANES": 2, "C_MEM_STYLE": 2},  # the matrix in LUT RAM
     {
         "C_PIVOT": 0,
         "C_LANES": 6,
@@ -995,21 +1014,56 @@ def _id(cfg: dict) -> str:
     )
 
 
-def _run(cfg: dict, tests: list[str]) -> Path:
+def _run(cfg: dict, tests: list[str], env: dict[str, str] | None = None) -> Path:
     return _run_tb(
-        "matinv6x6", "sim", {**FP_DEFAULT, **STAGES_DEFAULT, **BUFFERS_DEFAULT, **cfg}, tests
+        "matinv6x6", "sim", {**FP_DEFAULT, **STAGES_DEFAULT, **BUFFERS_DEFAULT, **cfg}, tests, env
     )
 
 
-def _run_tb(core: str, target: str, params: dict, tests: list[str]) -> Path:
+def _run_tb(
+    core: str, target: str, params: dict, tests: list[str], env: dict[str, str] | None = None
+) -> Path:
     return harness.run(
-        core=core, target=target, module="test_matinv", parameters=params, testcase=tests
+        core=core,
+        target=target,
+        module="test_matinv",
+        parameters=params,
+        testcase=tests,
+        extra_env=env,
     )
+
+
+#: truncated's cut positions where the full sweep adds nothing (see test_matinv): both
+#: ends, the first words of a row, mid-frame
+SOME_CUTS = "1,2,6,7,18,34,35"
 
 
 @pytest.mark.parametrize("cfg", CONFIGS, ids=_id)
 def test_matinv(cfg: dict) -> None:
-    _run(cfg, ["frames", "innovation", "directed", "truncated", "reset_midframe"])
+    """What make sim leaves out here, and why it is covered elsewhere:
+
+    - `innovation` (2 x MATINV_FRAMES innovation covariances) runs without pivoting,
+      the Kalman filter's mode (kalman_replay); with pivoting, the innovation
+      covariances among `frames`' matrices (under every traffic pattern, asserted
+      present) are checked the same way (bit-exact, C_PIVOT 1's scaled-error bound).
+    - `truncated`'s unstalled sweep of every cut position 1..35 runs in full with one
+      lane (either pivot mode); with more lanes it takes SOME_CUTS. With two frame
+      buffers a partial frame behind a good one lands in the input buffer while the
+      kernel computes that frame (a frame computes for longer than 72 words take to
+      arrive), so the restart at each position exercises matinv_frame_rx's buffer,
+      whose RTL and state do not depend on C_PIVOT or C_LANES; only the first cut
+      after the reset meets an idle kernel (kept). One buffer (the words straight into
+      the kernel) sweeps every position: test_matinv_overlap.
+    """
+    tests = ["frames", "directed", "truncated", "reset_midframe"]
+    if cfg["C_PIVOT"] == 0:
+        tests.insert(1, "innovation")
+    env = (
+        {"MATINV_CUTS": SOME_CUTS}
+        if cfg["C_LANES"] > 1 and "MATINV_CUTS" not in os.environ
+        else None
+    )
+    _run(cfg, tests, env)
 
 
 @pytest.mark.parametrize("cfg", OVERLAP_CONFIGS, ids=_id)
@@ -1033,13 +1087,20 @@ def test_matinv_fp_latencies(cfg: dict) -> None:
     "radix,extra", [(1, 2), (2, 2), (4, 2), (1, 3), (2, 3), (4, 3)], ids=lambda v: str(v)
 )
 def test_matinv_recip(radix: int, extra: int) -> None:
-    """fp32_recip at C_LATENCY = iterations + 2 and + 3 (a register inside its rounding)."""
+    """fp32_recip at C_LATENCY = iterations + 2 and + 3 (a register inside its rounding).
+    The random vectors: MATINV_RECIP_VECTORS in matinv6x6's configuration (radix 2,
+    + 3), a quarter of them in the others (each operation takes 8 to 28 clocks; the
+    directed set, every exponent and the edges of every path, runs in all)."""
     latency = -(-27 // radix) + extra
+    env = None
+    if (radix, extra) != (2, 3) and "MATINV_RECIP_VECTORS" not in os.environ:
+        env = {"MATINV_RECIP_VECTORS": str(RECIP_VECTORS // 4)}
     _run_tb(
         "fp",
         "sim_recip",
         {"C_RADIX_BITS": radix, "C_LATENCY": latency},
         ["recip_vectors", "recip_stream"],
+        env,
     )
 
 
