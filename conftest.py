@@ -8,8 +8,8 @@ Only the order changes, never the selection.
 
 CPU time: every test's CPU seconds (the pytest process and the simulators it waited for:
 user + system) go into its report's user_properties as `cpu_s`; `--cpu-durations=N`
-lists the N most expensive and the sum over all items, a figure that, unlike the wall
-time, hardly depends on what else the machine runs.
+lists the N most expensive (0: all), the sums per file and the sum over all items, a
+figure that, unlike the wall time, hardly depends on what else the machine runs.
 """
 
 from __future__ import annotations
@@ -121,6 +121,15 @@ def pytest_terminal_summary(terminalreporter, config: pytest.Config) -> None:
     terminalreporter.write_sep("=", "CPU time per item (pytest + simulator, user + system)")
     for cpu, wall, nodeid in rows if n == 0 else rows[:n]:
         terminalreporter.write_line(f"{cpu:8.1f}s cpu {wall:8.1f}s wall  {nodeid}")
+    files: dict[str, list[float]] = {}
+    for cpu, wall, nodeid in rows:
+        total = files.setdefault(nodeid.split("::")[0], [0.0, 0.0, 0])
+        total[0] += cpu
+        total[1] += wall
+        total[2] += 1
+    terminalreporter.write_sep("-", "per file")
+    for name, (cpu, wall, count) in sorted(files.items(), key=lambda kv: -kv[1][0]):
+        terminalreporter.write_line(f"{cpu:8.1f}s cpu {wall:8.1f}s wall  {count:4d}  {name}")
     terminalreporter.write_line(
         f"sum over {len(rows)} items: {sum(r[0] for r in rows):.1f} s cpu, "
         f"{sum(r[1] for r in rows):.1f} s wall"
