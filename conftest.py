@@ -21,21 +21,26 @@ import pytest
 
 CACHE_KEY = "ncu/durations"
 
-#: estimated wall seconds per item on an idle 2-core machine, by test function (the
-#: longest items of the suite); only used for items the cache does not know
+#: estimated seconds per item (CPU seconds measured by --cpu-durations, which is about
+#: an idle machine's wall time), by item name, else by test function: the longest items
+#: of the suite; only used for items the cache does not know
 COST_S = {
-    "test_matinv": 90.0,
-    "test_hil_drive_segment": 80.0,
-    "test_matinv_kalman_replay": 60.0,
-    "test_dwt": 40.0,
-    "test_fp32": 20.0,
-    "test_matinv_fp_latencies": 25.0,
-    "test_dwt_latency": 20.0,
-    "test_matinv_overlap": 15.0,
-    "test_uart": 15.0,
-    "test_uart_latency": 40.0,
-    "test_matinv_recip": 10.0,
-    "test_system_smoke": 10.0,
+    "test_matinv_recip[4-3]": 78.0,
+    "test_fp32[div-lat18-radix2]": 77.0,
+    "test_matinv_recip[4-2]": 69.0,
+    "test_hil_drive_segment": 44.0,
+    "test_dwt": 24.0,
+    "test_fp32": 14.0,
+    "test_matinv_recip": 24.0,
+    "test_matinv_kalman_replay": 28.0,
+    "test_matinv": 18.0,
+    "test_dwt_db5_driver": 25.0,
+    "test_matinv_fp_latencies": 12.0,
+    "test_uart": 12.0,
+    "test_system_smoke": 14.0,
+    "test_uart_latency": 13.0,
+    "test_matinv_overlap": 7.0,
+    "test_dwt_latency": 6.0,
 }
 SIM_DEFAULT_S = 2.0  # any other bench
 SW_DEFAULT_S = 0.5  # any other test
@@ -60,6 +65,8 @@ def _cpu_s() -> float:
 def _estimate(item: pytest.Item, cached: dict[str, float]) -> float:
     if item.nodeid in cached:
         return cached[item.nodeid]
+    if item.name in COST_S:
+        return COST_S[item.name]
     name = getattr(item, "originalname", None) or item.name.split("[")[0]
     if name in COST_S:
         return COST_S[name]
