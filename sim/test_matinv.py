@@ -761,6 +761,9 @@ async def latency(dut) -> None:
         )
     }
     product_first = harness.param("C_PRODUCT_FIRST", 0)
+    # the memory style changes no cycle, but each study configuration keeps its own figure
+    # (the LUT-RAM one would otherwise overwrite the default's)
+    mem_style = harness.param("C_MEM_STYLE", 1)
     tb.log.info(
         "%s: %d cycles (first word in -> status out), %.1f cycles per frame back to back",
         cfg,
@@ -771,12 +774,14 @@ async def latency(dut) -> None:
 
     name = "matinv6x6_" + "_".join(f"{k.removeprefix('C_').lower()}{v}" for k, v in cfg.items())
     name += "_product_first1" * product_first
+    name += f"_mem_style{mem_style}" * (mem_style != 1)
     figures.record(
         name,
         {
             "core": "matinv6x6",
             **cfg,
             "C_PRODUCT_FIRST": product_first,
+            "C_MEM_STYLE": mem_style,
             **one,
             "frame_period": round(period, 1),
             "speedup_vs_bram_microblaze": round(11021 / one["cycles"], 1),
