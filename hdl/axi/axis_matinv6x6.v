@@ -35,7 +35,9 @@ module axis_matinv6x6 #(
     parameter integer C_OPERAND_REG    = 1,
     // matinv6x6: frame buffers (1: one frame at a time, 2: the next one read and
     // started while one computes and is sent)
-    parameter integer C_FRAME_BUFFERS  = 2
+    parameter integer C_FRAME_BUFFERS  = 2,
+    // matinv6x6: 1 the elim's product before the reciprocal (no pivoting, 2+ lanes)
+    parameter integer C_PRODUCT_FIRST  = 0
 ) (
     input  wire        aclk,
     input  wire        aresetn,
@@ -97,7 +99,8 @@ module axis_matinv6x6 #(
         .C_MEM_STYLE      (C_MEM_STYLE),
         .C_READ_REG       (C_READ_REG),
         .C_OPERAND_REG    (C_OPERAND_REG),
-        .C_FRAME_BUFFERS  (C_FRAME_BUFFERS)
+        .C_FRAME_BUFFERS  (C_FRAME_BUFFERS),
+        .C_PRODUCT_FIRST  (C_PRODUCT_FIRST)
     ) u_core (
         .FSL_Clk       (aclk),
         .FSL_Rst       (rst),
